@@ -90,7 +90,11 @@ uncertainty_set:
     q_max: [3.141592653589793, 0.0]
     samples: 9                 # per joint (a joint with q_min = q_max is held there)
   approximation_error:
-    eps0: [0.1, 0.1]           # |eps_i| <= eps0_i: error of the fuzzy estimate of g_ii (given, not fitted)
+    source: given              # given (eps0 below) | fitted (minimax fit of g-hat_ii to the model, docs/derivation.md)
+    eps0: [0.1, 0.1]           # |eps_i| <= eps0_i: error of the fuzzy estimate of g_ii (assumed)
+    # source: fitted computes eps0 instead (remove eps0): over q1, q2 in [-1, 1] it is (0.19, 0.39)
+    # region: {q_min: [-1.0, -1.0], q_max: [1.0, 1.0], samples: 17}
+    # recheck_refine: 4
     samples: 3
   inverse_gain_samples: 3      # d_i = 1/g-hat_ii in [1/g_M, 1/g_m]
   recheck: {refine: 2, random_samples: 1000, seed: 1}

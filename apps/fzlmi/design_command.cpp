@@ -185,6 +185,7 @@ int RunDesign(const DesignFlags& flags) {
   design::Gains chosen = Rounded(res.best.gains);
   if (!obs) chosen.observer = setup.gains.observer;  // sf: L is not searched; keep the config's
   design::Certificate cert = design::Certify(setup.set, chosen, setup.bounds, co, solver, setup.rechecks, setup.violations);
+  cert.approximation_error = setup.approximation;
   const double cert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
   const bool certified = cert.status == "certified" && cert.scale_margin >= co.scale * (1.0 - 1e-12);
   if (cert.status == "certified" && !certified)

@@ -309,6 +309,67 @@ PointReport PointFromJson(const json& j) {
   return p;
 }
 
+json Vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(JNum(v(i)));
+  return a;
+}
+
+Eigen::VectorXd GetVec(const json& j, const char* key) {
+  const json& a = j.at(key);
+  if (!a.is_array()) throw InputError(std::string("certificate: key '") + key + "' must be an array of numbers");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_number()) throw InputError(std::string("certificate: key '") + key + "' must be an array of numbers");
+    v(static_cast<Eigen::Index>(i)) = a[i].get<double>();
+  }
+  return v;
+}
+
+json ApproximationJson(const ApproximationErrorReport& a) {
+  json j = {{"source", a.source}, {"eps0", Vec(a.eps0)}};
+  if (a.source != "fitted") return j;
+  j["method"] = a.method;
+  j["theta_g_bound"] = a.theta_g_bound;
+  j["region"] = {{"q_min", Vec(a.q_min)}, {"q_max", Vec(a.q_max)}};
+  j["fit_points"] = a.fit_points;
+  j["recheck_points"] = a.recheck_points;
+  j["eps_fit"] = Vec(a.eps_fit);
+  j["eps_recheck"] = Vec(a.eps_recheck);
+  j["eps_unconstrained"] = Vec(a.eps_unconstrained);
+  json th = json::array(), wq = json::array();
+  for (const auto& t : a.theta) th.push_back(Vec(t));
+  for (const auto& q : a.worst_q) wq.push_back(Vec(q));
+  j["theta"] = th;
+  j["worst_q"] = wq;
+  j["solver_status"] = a.solver_status;
+  j["iterations"] = a.iterations;
+  return j;
+}
+
+ApproximationErrorReport ApproximationFromJson(const json& j) {
+  ApproximationErrorReport a;
+  a.source = GetStr(j, "source");
+  if (a.source != "given" && a.source != "fitted" && a.source != "spec_grid" && a.source != "not_recorded")
+    throw InputError("certificate: key 'approximation_error.source' must be given, fitted, spec_grid or not_recorded");
+  a.eps0 = GetVec(j, "eps0");
+  if (a.source != "fitted") return a;
+  a.method = GetStr(j, "method");
+  a.theta_g_bound = GetStr(j, "theta_g_bound");
+  a.q_min = GetVec(j.at("region"), "q_min");
+  a.q_max = GetVec(j.at("region"), "q_max");
+  a.fit_points = j.at("fit_points").get<int>();
+  a.recheck_points = j.at("recheck_points").get<int>();
+  a.eps_fit = GetVec(j, "eps_fit");
+  a.eps_recheck = GetVec(j, "eps_recheck");
+  a.eps_unconstrained = GetVec(j, "eps_unconstrained");
+  for (const auto& t : j.at("theta")) a.theta.push_back(GetVec(json{{"v", t}}, "v"));
+  for (const auto& q : j.at("worst_q")) a.worst_q.push_back(GetVec(json{{"v", q}}, "v"));
+  a.solver_status = GetStr(j, "solver_status");
+  a.iterations = j.at("iterations").get<int>();
+  return a;
+}
+
 }  // namespace
 
 std::string CertificateToJson(const Certificate& c) {
@@ -370,6 +431,7 @@ std::string CertificateToJson(const Certificate& c) {
                        {"gamma1", in.gamma1}, {"gamma2", in.gamma2}, {"theta_g_elements", in.theta_g_elements},
                        {"theta_g_bound", in.elementwise ? "elementwise" : "frobenius"}};
   j["assumptions"] = c.assumptions;
+  j["approximation_error"] = ApproximationJson(c.approximation_error);
   json h = json::array();
   for (const auto& [s, t] : c.scale_history) h.push_back({JNum(s), JNum(t)});
   j["scale_history"] = h;
@@ -451,6 +513,9 @@ Certificate CertificateFromJson(const std::string& text) {
     c.bound_inputs.theta_g_elements = in.at("theta_g_elements").get<int>();
     c.bound_inputs.elementwise = GetStr(in, "theta_g_bound") == "elementwise";
     c.assumptions = j.at("assumptions").get<std::vector<std::string>>();
+    // Certificates written before the record existed have no such key.
+    if (j.contains("approximation_error")) c.approximation_error = ApproximationFromJson(j.at("approximation_error"));
+    else c.approximation_error.source = "not_recorded";
     for (const auto& h : j.at("scale_history")) {
       if (!h.is_array() || h.size() != 2) throw InputError("certificate: key 'scale_history' holds a non-pair");
       c.scale_history.emplace_back(h[0].is_null() ? INFINITY : h[0].get<double>(),

@@ -1,6 +1,7 @@
 #include "fzlmi/design/certify_setup.hpp"
 
 #include "fzlmi/design/margin_solvers.hpp"
+#include "fzlmi/design/approximation_fit.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -88,9 +89,27 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     s.rechecks.push_back(RefineSpecGrid(g));
     s.rechecks.push_back(RandomSpecSamples(g, 1000, 1));
     s.notes.push_back("the set is SPEC's grid " + g.text + " (../shared/bench/SPEC.md), not the config's uncertainty_set");
+    s.approximation.source = "spec_grid";
+    s.approximation.eps0 = Eigen::VectorXd::Constant(n, 0.1);
     if (mode.empty()) mode = "grid";
   } else {
-    const UncertaintySetConfig uc = ReadUncertaintySetConfig(root["uncertainty_set"], n);
+    UncertaintySetConfig uc = ReadUncertaintySetConfig(root["uncertainty_set"], n);
+    if (uc.eps_source == "fitted") {
+      ApproximationFitOptions fo;
+      fo.q_min = uc.fit_q_min;
+      fo.q_max = uc.fit_q_max;
+      fo.samples = uc.fit_samples;
+      fo.recheck_refine = uc.fit_recheck_refine;
+      fo.g_m = ctrl.g_m;
+      fo.g_M = ctrl.g_M;
+      fo.theta_g_bound = ctrl.theta_g_bound;
+      fo.solver = s.barrier;
+      s.approximation = FitApproximationError(*s.model, bases, fo);
+      uc.eps0 = s.approximation.eps0;
+    } else {
+      s.approximation.source = "given";
+      s.approximation.eps0 = uc.eps0;
+    }
     if (mode.empty()) mode = uc.mode;
     ModelCheck check;
     s.set = BuildConfiguredSet(uc, n, s.model.get(), ctrl.g_m, ctrl.g_M, 1, &check);
@@ -104,7 +123,15 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
                         Join(check.g_diag_max));
     else
       s.notes.push_back("coupling entries from the bounds given in the config");
-    s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(uc.eps0) + " (given in the config)");
+    if (uc.eps_source == "fitted") {
+      const ApproximationErrorReport& a = s.approximation;
+      s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(a.eps0) + ", computed: " + a.method +
+                        " over q in " + Join(a.q_min) + " .. " + Join(a.q_max) + " (max error on the fit grid " +
+                        Join(a.eps_fit) + "; the paper's unconstrained argmin would give " + Join(a.eps_unconstrained) +
+                        "; between samples the error is not bounded)");
+    } else {
+      s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(uc.eps0) + " (given in the config)");
+    }
   }
   if (mode == "vertex") s.set = BoundingBoxVertices(s.set, o.condition);
   else if (mode != "grid") throw InputError("--mode " + mode + ": expected grid or vertex");
@@ -116,7 +143,9 @@ Certificate CertifyAsConfigured(const CertifySetup& setup) {
   const CertifyOptions& o = setup.options;
   const MarginSolver solver =
       o.route == Route::kSynthesis ? MakeMarginSolver(setup.solver_name, setup.barrier) : MarginSolver();
-  return Certify(setup.set, setup.gains, setup.bounds, o, solver, setup.rechecks, setup.violations);
+  Certificate c = Certify(setup.set, setup.gains, setup.bounds, o, solver, setup.rechecks, setup.violations);
+  c.approximation_error = setup.approximation;
+  return c;
 }
 
 }  // namespace fzlmi::design

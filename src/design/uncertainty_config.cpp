@@ -51,9 +51,22 @@ UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n)
     c.coupling_samples = CountKey(coupling, "samples", 3, 1, 10000);
   }
   const io::ConfigNode approx = node["approximation_error"];
-  c.eps0 = approx.Vector("eps0", n);
-  for (int i = 0; i < n; ++i)
-    if (c.eps0(i) < 0.0) approx["eps0"].Fail("every eps0 must be >= 0");
+  c.eps_source = approx.Choice("source", {"given", "fitted"}, "given");
+  if (c.eps_source == "given") {
+    c.eps0 = approx.Vector("eps0", n);
+    for (int i = 0; i < n; ++i)
+      if (c.eps0(i) < 0.0) approx["eps0"].Fail("every eps0 must be >= 0");
+  } else {
+    // eps0 is what the fit computes: a given one as well would be ambiguous.
+    if (const auto e = approx.Find("eps0")) e->Fail("eps0 is computed when source is fitted: remove it or use source: given");
+    const io::ConfigNode region = approx["region"];
+    c.fit_q_min = region.Vector("q_min", n);
+    c.fit_q_max = region.Vector("q_max", n);
+    for (int i = 0; i < n; ++i)
+      if (c.fit_q_min(i) > c.fit_q_max(i)) region["q_max"].Fail("q_max must be >= q_min for every joint");
+    c.fit_samples = CountKey(region, "samples", 17, 2, 1000);
+    c.fit_recheck_refine = CountKey(approx, "recheck_refine", 4, 1, 64);
+  }
   c.eps_samples = CountKey(approx, "samples", 3, 1, 1000);
   c.d_samples = CountKey(node, "inverse_gain_samples", 3, 1, 1000);
   if (const auto r = node.Find("recheck")) {

@@ -55,6 +55,25 @@ TEST(CertifyCli, LyapunovRouteWritesCertificateAndReport) {
   fs::remove_all(dir);
 }
 
+// source: fitted computes eps0 (design/approximation_fit.hpp) and records the fit.
+TEST(CertifyCli, FittedApproximationErrorIsRecorded) {
+  const fs::path dir = Scratch("fitted");
+  const fs::path cfg = Variant(dir, "    source: given[^\n]*\n    eps0: \\[0\\.1, 0\\.1\\][^\n]*\n",
+                               "    source: fitted\n    region: {q_min: [-1.0, -1.0], q_max: [1.0, 1.0], samples: 9}\n");
+  ASSERT_NE(Slurp(cfg), Slurp(kConfig));
+  const CliResult r = RunCli({"certify", cfg.string(), "--condition", "sf", "--no-plots", "--out", (dir / "out").string()});
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
+  EXPECT_EQ(c.approximation_error.source, "fitted");
+  ASSERT_EQ(c.approximation_error.eps0.size(), 2);
+  // The paper's 3 x 3 bases cannot fit g11, g22 of the arm to 0.1 (docs/derivation.md).
+  EXPECT_GT(c.approximation_error.eps0.minCoeff(), 0.1);
+  EXPECT_EQ(c.approximation_error.fit_points, 81);
+  EXPECT_NE(c.set.find("eps0 = (0.19"), std::string::npos) << c.set;
+  EXPECT_NE(Slurp(dir / "out" / "report.md").find("computed: minimax fit"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(CertifyCli, GmAboveTheTrueGiiIsFlagged) {
   const fs::path dir = Scratch("gm");
   // min over the region of g11(q) = 1 / (2 - cos^2(q1 - q2)) is 0.5: g_m = 0.6 is violated.

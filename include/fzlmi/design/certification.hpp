@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "fzlmi/design/approximation_error.hpp"
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
 #include "fzlmi/design/margins.hpp"
@@ -89,6 +90,8 @@ struct Certificate {
   UltimateBounds bounds;
   BoundInputs bound_inputs;
   std::vector<std::string> assumptions;
+  /// Where eps0 came from (certify attaches it; Certify() leaves source "given").
+  ApproximationErrorReport approximation_error;
   std::vector<std::pair<double, double>> scale_history;  ///< (s, t*) per solve
   std::vector<double> point_eigenvalues;                 ///< per point of the set (for plots)
   std::vector<double> point_coupling;                    ///< H_12 per point (for plots; n >= 2)

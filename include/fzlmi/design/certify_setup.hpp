@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/design/approximation_error.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/margins.hpp"
 #include "fzlmi/io/config.hpp"
@@ -39,6 +40,8 @@ struct CertifySetup {
   std::vector<LambdaSet> rechecks;
   std::vector<std::string> violations;  ///< make a certificate not certified
   std::vector<std::string> notes;       ///< for reports
+  /// Where eps0 came from (fitted: the fit's report), copied into the certificate.
+  ApproximationErrorReport approximation;
 };
 
 /// Reads the sections and applies the overrides; the caller skips or reads the other

@@ -11,7 +11,9 @@
 ///       samples: 9                # model: per joint; bounds: per entry
 ///       # bounds: h_min: -1.0, h_max: 1.0  (every off-diagonal entry, symmetric H)
 ///     approximation_error:        # diagonal of H: the errors eps_i of the estimates of g_ii
-///       eps0: [0.1, 0.1]          # |eps_i| <= eps0_i (given)
+///       source: given             # given (eps0 below) | fitted (minimax fit, approximation_fit.hpp)
+///       eps0: [0.1, 0.1]          # given: |eps_i| <= eps0_i
+///       # fitted: region: {q_min: [..], q_max: [..], samples: 17}, recheck_refine: 4
 ///       samples: 3
 ///     inverse_gain_samples: 3     # d_i in [1/g_M, 1/g_m]; also g*_i in [g_m, g_M] (bounds)
 ///     recheck: {refine: 2, random_samples: 1000, seed: 1}
@@ -38,7 +40,13 @@ struct UncertaintySetConfig {
   Eigen::VectorXd q_min, q_max;
   int coupling_samples = 9;
   double h_min = 0.0, h_max = 0.0;  ///< bounds source
+  /// given: eps0 from the config; fitted: eps0 filled in by FitApproximationError over
+  /// the fit region (ReadCertifySetup does it; approximation_fit.hpp).
+  std::string eps_source = "given";
   Eigen::VectorXd eps0;
+  Eigen::VectorXd fit_q_min, fit_q_max;  ///< fitted: the region Omega_g of q
+  int fit_samples = 17;                  ///< fitted: samples per joint of the fit grid
+  int fit_recheck_refine = 4;            ///< fitted: the re-measure grid's refinement
   int eps_samples = 3;
   int d_samples = 3;
   int refine = 2;
