@@ -12,24 +12,6 @@ namespace fzlmi::design {
 
 namespace {
 
-// One uniform grid per joint (a held joint has one point), product with joint 1 slowest.
-std::vector<Eigen::VectorXd> RegionGrid(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int per_joint) {
-  const int n = static_cast<int>(lo.size());
-  std::vector<std::vector<double>> axes(n);
-  for (int i = 0; i < n; ++i) axes[i] = lo(i) == hi(i) ? std::vector<double>{lo(i)} : UniformGrid(lo(i), hi(i), per_joint);
-  std::vector<Eigen::VectorXd> out;
-  std::vector<size_t> idx(n, 0);
-  while (true) {
-    Eigen::VectorXd q(n);
-    for (int i = 0; i < n; ++i) q(i) = axes[i][idx[i]];
-    out.push_back(q);
-    int j = n - 1;
-    while (j >= 0 && ++idx[j] == axes[j].size()) idx[j--] = 0;
-    if (j < 0) break;
-  }
-  return out;
-}
-
 // g_ii(q) for every joint and psi_i(q) for every joint at one sample.
 struct Sample {
   Eigen::VectorXd g;                 // diagonal of M^-1(q)

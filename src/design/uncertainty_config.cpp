@@ -82,22 +82,8 @@ namespace {
 int Refined(int k, int r) { return k <= 1 ? 1 : r * (k - 1) + 1; }
 
 // The q samples of the region (product, joint 1 slowest).
-std::vector<Eigen::VectorXd> RegionSamples(const UncertaintySetConfig& cfg, int n, int refine) {
-  std::vector<std::vector<double>> axes(n);
-  for (int i = 0; i < n; ++i)
-    axes[i] = cfg.q_min(i) == cfg.q_max(i) ? std::vector<double>{cfg.q_min(i)}
-                                           : UniformGrid(cfg.q_min(i), cfg.q_max(i), Refined(cfg.coupling_samples, refine));
-  std::vector<Eigen::VectorXd> out;
-  std::vector<size_t> idx(n, 0);
-  while (true) {
-    Eigen::VectorXd q(n);
-    for (int i = 0; i < n; ++i) q(i) = axes[i][idx[i]];
-    out.push_back(q);
-    int j = n - 1;
-    while (j >= 0 && ++idx[j] == axes[j].size()) idx[j--] = 0;
-    if (j < 0) break;
-  }
-  return out;
+std::vector<Eigen::VectorXd> RegionSamples(const UncertaintySetConfig& cfg, int refine) {
+  return RegionGrid(cfg.q_min, cfg.q_max, Refined(cfg.coupling_samples, refine));
 }
 
 // Cartesian product of per-coordinate value lists, last coordinate fastest.
@@ -202,7 +188,7 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
   if (cfg.coupling_source == "model") {
     if (!model) throw InputError("uncertainty_set.coupling.source: model needs a robot model");
     if (model->dof() != n) throw InputError("uncertainty set: the robot has " + std::to_string(model->dof()) + " joints");
-    const std::vector<Eigen::VectorXd> qs = RegionSamples(cfg, n, refine);
+    const std::vector<Eigen::VectorXd> qs = RegionSamples(cfg, refine);
     std::vector<Eigen::MatrixXd> Gs;
     Gs.reserve(qs.size());
     for (const auto& q : qs) Gs.push_back(InverseInertia(*model, q));

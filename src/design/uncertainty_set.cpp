@@ -110,6 +110,23 @@ std::vector<double> UniformGrid(double lo, double hi, int count) {
   return g;
 }
 
+std::vector<Eigen::VectorXd> RegionGrid(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int count) {
+  const int n = static_cast<int>(lo.size());
+  std::vector<std::vector<double>> axes(n);
+  for (int i = 0; i < n; ++i) axes[i] = lo(i) == hi(i) ? std::vector<double>{lo(i)} : UniformGrid(lo(i), hi(i), count);
+  std::vector<Eigen::VectorXd> out;
+  std::vector<size_t> idx(n, 0);
+  while (true) {
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) q(i) = axes[i][idx[i]];
+    out.push_back(q);
+    int j = n - 1;
+    while (j >= 0 && ++idx[j] == axes[j].size()) idx[j--] = 0;
+    if (j < 0) break;
+  }
+  return out;
+}
+
 namespace {
 
 LambdaSet MakePaperGrid(const GridSpec& spec) {

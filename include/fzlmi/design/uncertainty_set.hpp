@@ -71,5 +71,8 @@ double RadicalInverse(long long k, int base);
 std::vector<int> FirstPrimes(int count);
 /// `count` points uniformly spread over [lo, hi], both ends included; one point: the middle.
 std::vector<double> UniformGrid(double lo, double hi, int count);
+/// The product of per-joint UniformGrid(lo_i, hi_i, count) (a joint with lo_i = hi_i has
+/// the one point lo_i), joint 1 slowest: the sampled operating region of q.
+std::vector<Eigen::VectorXd> RegionGrid(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int count);
 
 }  // namespace fzlmi::design
