@@ -8,18 +8,12 @@
 #include <set>
 #include <sstream>
 
+#include "support/files.hpp"
 #include "support/run_cli.hpp"
 
 namespace fzlmi::testing {
 namespace {
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct Case {
   std::string command;

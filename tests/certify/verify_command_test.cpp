@@ -8,19 +8,14 @@
 #include <sstream>
 
 #include "support/paper_certificate.hpp"
+#include "support/files.hpp"
 #include "support/run_cli.hpp"
 
 namespace fzlmi::certify {
 namespace {
 namespace fs = std::filesystem;
+using ::fzlmi::testing::Slurp;
 using fzlmi::testing::RunCli;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class VerifyCommand : public ::testing::Test {
  protected:

@@ -8,34 +8,20 @@
 
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/margin_solvers.hpp"
+#include "support/files.hpp"
 #include "support/run_cli.hpp"
 
 namespace fzlmi::testing {
 namespace {
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const fs::path kConfig = PaperConfig();
 
-const fs::path kConfig = fs::path(FZLMI_SOURCE_DIR) / "data" / "two_link_paper.yaml";
-
-fs::path Scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fzlmi_certify_cli_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path Scratch(const std::string& name) { return testing::Scratch("certify_cli", name); }
 
 // The paper's config with one line replaced (regex on the text).
 fs::path Variant(const fs::path& dir, const std::string& pattern, const std::string& replacement) {
-  const std::string text = std::regex_replace(Slurp(kConfig), std::regex(pattern), replacement);
-  const fs::path p = dir / "variant.yaml";
-  std::ofstream(p) << text;
-  return p;
+  return testing::Variant(kConfig, dir, pattern, replacement);
 }
 
 TEST(CertifyCli, LyapunovRouteWritesCertificateAndReport) {

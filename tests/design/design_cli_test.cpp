@@ -10,33 +10,19 @@
 #include <sstream>
 
 #include "fzlmi/design/certification.hpp"
+#include "support/files.hpp"
 #include "support/run_cli.hpp"
 
 namespace fzlmi::testing {
 namespace {
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const fs::path kConfig = PaperConfig();
 
-const fs::path kConfig = fs::path(FZLMI_SOURCE_DIR) / "data" / "two_link_paper.yaml";
-
-fs::path Scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fzlmi_design_cli_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path Scratch(const std::string& name) { return testing::Scratch("design_cli", name); }
 
 fs::path Variant(const fs::path& dir, const std::string& pattern, const std::string& replacement) {
-  const std::string text = std::regex_replace(Slurp(kConfig), std::regex(pattern), replacement);
-  const fs::path p = dir / "variant.yaml";
-  std::ofstream(p) << text;
-  return p;
+  return testing::Variant(kConfig, dir, pattern, replacement);
 }
 
 // A small problem: SPEC's 8-point grid, state feedback, a short search.
