@@ -41,13 +41,7 @@ struct DesignFlags {
   std::string command;
 };
 
-std::string N(double v, int p = 6) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(p);
-  s << v;
-  return s.str();
-}
+std::string N(double v, int p = 6) { return design::ReportNumber(v, p); }
 
 // Gains rounded to 6 significant digits: what design.yaml holds is exactly what is certified.
 double Round6(double v) {

@@ -8,15 +8,17 @@
 
 namespace fzlmi::design {
 
-namespace {
-
-std::string N(double v, int p = 6) {
+std::string ReportNumber(double v, int precision) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   std::ostringstream s;
-  s.precision(p);
+  s.precision(precision);
   s << v;
   return s.str();
 }
+
+namespace {
+
+std::string N(double v, int p = 6) { return ReportNumber(v, p); }
 
 std::string Matrix(const Eigen::MatrixXd& M) {
   std::ostringstream s;

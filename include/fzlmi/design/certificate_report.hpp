@@ -21,6 +21,9 @@ struct ReportContext {
   std::string plots_missing;             ///< why there are no plots, when there are none
 };
 
+/// A number as every report prints it: `precision` significant digits, "inf" / "-inf".
+std::string ReportNumber(double v, int precision = 6);
+
 /// The Markdown text of report.md.
 std::string CertificateReport(const Certificate& c, const ReportContext& ctx);
 
