@@ -54,6 +54,24 @@ if(FZLMI_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# glibc's vector math library (libmvec: sin, cos, exp of two lanes per call) for the
+# simulation's hot path (src/core/vector_math.hpp, docs/architecture.md). g++ links it through
+# libm's linker script; where it does not link, the scalar libm is used instead.
+include(CheckCXXSourceCompiles)
+check_cxx_source_compiles("
+#include <emmintrin.h>
+extern \"C\" __m128d _ZGVbN2v_exp(__m128d);
+extern \"C\" __m128d _ZGVbN2v_sin(__m128d);
+extern \"C\" __m128d _ZGVbN2v_cos(__m128d);
+int main() {
+  double o[2];
+  _mm_storeu_pd(o, _mm_add_pd(_ZGVbN2v_exp(_mm_set1_pd(1.0)), _mm_add_pd(_ZGVbN2v_sin(_mm_set1_pd(1.0)), _ZGVbN2v_cos(_mm_set1_pd(1.0)))));
+  return o[0] > 2.0 ? 0 : 1;
+}" FZLMI_LIBMVEC_LINKS)
+if(NOT FZLMI_LIBMVEC_LINKS)
+  add_compile_definitions(FZLMI_NO_LIBMVEC)
+endif()
+
 # ---- the library: every src/<module>/*.cpp ----
 file(GLOB_RECURSE FZLMI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(fzlmi SHARED ${FZLMI_SOURCES})

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/simd_pair.hpp"
+#include "core/vector_math.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::fuzzy {
@@ -149,20 +151,52 @@ void FuzzyRuleBases::EvaluateTwoJoint(const double* z, Values* values) const {
   const auto& parts = options_.partitions;
   double* __restrict mu = values->mu.data();
   if (options_.normalized) {
-    for (int v = 0; v < 4; ++v) parts[static_cast<std::size_t>(v)].EvaluateNormalizedFixed<3>(z[v], mu + 3 * v);
+    // The one-exp path of each variable, its four exponentials in two vector calls (the same
+    // values as one call per variable: vector_math.hpp).
+    int ks[4] = {0, 0, 0, 0};
+    double b[4] = {0.0, 0.0, 0.0, 0.0}, r[4];
+    bool regular[4];
+    for (int v = 0; v < 4; ++v) regular[v] = parts[static_cast<std::size_t>(v)].RegularExponent<3>(z[v], &ks[v], &b[v]);
+    internal::Exp2(b, r);
+    internal::Exp2(b + 2, r + 2);
+    for (int v = 0; v < 4; ++v) {
+      const auto& p = parts[static_cast<std::size_t>(v)];
+      if (regular[v])
+        p.RegularMemberships<3>(ks[v], r[v], mu + 3 * v);
+      else
+        p.EvaluateNormalized(z[v], mu + 3 * v);
+    }
   } else {
     for (int v = 0; v < 4; ++v) parts[static_cast<std::size_t>(v)].Evaluate(z[v], mu + 3 * v);
   }
+  // The products, two per vector multiply (the same IEEE products as the scalar loops, so the
+  // same values), stored in pairs that start at each system's first rule: the closed-loop
+  // kernel reads phi_i and psi_i in pairs from there (redux_order.hpp), and a load that matches
+  // one earlier store is forwarded from it (a 16-byte load over two 8-byte stores stalls).
+  const double a0 = mu[0], a1 = mu[1], a2 = mu[2], b0 = mu[3], b1 = mu[4], b2 = mu[5];
+  const internal::V2 p01 = internal::V2{a0, a0} * internal::V2{b0, b1};
+  const internal::V2 p23 = internal::V2{a0, a1} * internal::V2{b2, b0};
+  const internal::V2 p45 = internal::V2{a1, a1} * internal::V2{b1, b2};
+  const internal::V2 p67 = internal::V2{a2, a2} * internal::V2{b0, b1};
+  const double p8 = a2 * b2;
   double* __restrict psi = values->psi.data();
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) psi[3 * a + b] = mu[a] * mu[3 + b];
-  for (int k = 0; k < 9; ++k) psi[9 + k] = psi[k];
+  for (int i = 0; i < 2; ++i) {  // g_22 = g_11: the same registers, stored twice
+    internal::Store2(psi + 9 * i, p01);
+    internal::Store2(psi + 9 * i + 2, p23);
+    internal::Store2(psi + 9 * i + 4, p45);
+    internal::Store2(psi + 9 * i + 6, p67);
+    psi[9 * i + 8] = p8;
+  }
+  const double ps[9] = {p01[0], p01[1], p23[0], p23[1], p45[0], p45[1], p67[0], p67[1], p8};
   double* __restrict phi = values->phi.data();
   for (int i = 0; i < 2; ++i) {
     const double* mv = mu + 3 * f_extra_[i];
-    double* out = phi + 27 * i;
-    for (int a = 0; a < 9; ++a)
-      for (int c = 0; c < 3; ++c) out[3 * a + c] = psi[a] * mv[c];
+    const double m[3] = {mv[0], mv[1], mv[2]};
+    double* out = phi + 27 * i;  // rule 3 a + c = psi_a mu_c
+#pragma GCC unroll 13
+    for (int k = 0; k < 26; k += 2)
+      internal::Store2(out + k, internal::V2{ps[k / 3], ps[(k + 1) / 3]} * internal::V2{m[k % 3], m[(k + 1) % 3]});
+    out[26] = ps[8] * m[2];
   }
 }
 

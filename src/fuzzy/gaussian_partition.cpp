@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/vector_math.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::fuzzy {
@@ -39,6 +40,8 @@ GaussianPartition::GaussianPartition(Eigen::VectorXd centers, Eigen::VectorXd wi
   }
 }
 
+double GaussianPartition::Exp(double b) { return internal::Exp1(b); }
+
 void GaussianPartition::Evaluate(double z, double* mu) const {
   const Eigen::Index m = centers_.size();
   for (Eigen::Index k = 0; k < m; ++k) {
@@ -57,7 +60,7 @@ void GaussianPartition::EvaluateNormalized(double z, double* mu) const {
   const int ks = pos <= 0.0 ? 0 : (pos >= m - 1 ? m - 1 : static_cast<int>(pos + 0.5));  // nearest centre
   const double u = z - (c0_ + ks * delta_);
   const double b = b_scale_ * u;
-  const double r = std::exp(b);  // |b| <= a <= 300 inside the range; outside, only one side is used
+  const double r = Exp(b);  // |b| <= a <= 300 inside the range; outside, only one side is used
   const double rinv = 1.0 / r;
   mu[ks] = 1.0;
   double sum = 1.0, w = 1.0;

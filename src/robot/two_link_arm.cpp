@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/vector_math.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::robot {
@@ -131,12 +132,15 @@ inline double SinMultiple(int k, double s, double c) {
 }  // namespace
 
 void TwoLinkArm::InertialTerms(const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec* g, Vec* tau_c, Mat* G) const {
-  // One sin and one cos per joint angle; everything else follows by angle addition
-  // (the hot path of the simulation). The constant factors are precomputed with the grouping
-  // of the expressions they replace ((m1 + m2) l1 l1 = ((m1 + m2) l1) l1, ...), so the values
-  // are unchanged.
+  // One sin and one cos per joint angle, both angles in one vector call (core/vector_math.hpp);
+  // everything else follows by angle addition (the hot path of the simulation). The constant
+  // factors are precomputed with the grouping of the expressions they replace
+  // ((m1 + m2) l1 l1 = ((m1 + m2) l1) l1, ...), so precomputing them changes no value.
   const auto& o = options_;
-  const double s1 = std::sin(q(0)), c1 = std::cos(q(0)), s2 = std::sin(q(1)), c2 = std::cos(q(1));
+  const double angles[2] = {q(0), q(1)};
+  double sn[2], cs[2];
+  internal::SinCos2(angles, sn, cs);
+  const double s1 = sn[0], c1 = cs[0], s2 = sn[1], c2 = cs[1];
   const double cd = s1 * s2 + c1 * c2;  // cos(q1 - q2), as printed
   const double sd = s1 * c2 - c1 * s2;  // sin(q1 - q2)
   const double a = m11_, b = m12_ * cd, dd = m22_;
@@ -147,7 +151,6 @@ void TwoLinkArm::InertialTerms(const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec*
   (*g)(0) = g1_ * s1;
   (*g)(1) = g2_ * s2;
   if (HasTauC(o.uncertainty)) {
-    const double sn[2] = {s1, s2}, cs[2] = {c1, c2};
     for (int i = 0; i < 2; ++i) {
       const int k = tau_c_multiple_[i];
       const double sw = k ? SinMultiple(k, sn[i], cs[i]) : std::sin(o.frequency(i) * q(i));

@@ -1,5 +1,7 @@
 #include "fzlmi/sim/reference.hpp"
 
+#include "core/vector_math.hpp"
+
 namespace fzlmi::sim {
 
 const char* ToString(Reference::Kind k) { return k == Reference::Kind::kTracking ? "tracking" : "regulation"; }
@@ -12,6 +14,30 @@ Reference Reference::Paper(int n, Kind kind) {
   r.frequency = Eigen::VectorXd::Constant(n, 3.0);
   r.offset = Eigen::VectorXd::Zero(n);
   return r;
+}
+
+void Reference::Evaluate(double t, double* q, double* qd, double* qdd) const {
+  const int n = joints();
+  if (kind == Kind::kRegulation) {
+    for (int i = 0; i < n; ++i) {
+      q[i] = set_point[i];
+      qd[i] = 0.0;
+      qdd[i] = 0.0;
+    }
+    return;
+  }
+  for (int i = 0; i < n; i += 2) {
+    const int lanes = n - i >= 2 ? 2 : 1;
+    double phase[2], sn[2], cs[2];
+    for (int k = 0; k < 2; ++k) phase[k] = frequency[i + (k < lanes ? k : 0)] * t;
+    internal::SinCos2(phase, sn, cs);
+    for (int k = 0; k < lanes; ++k) {
+      const double w = frequency[i + k], a = amplitude[i + k];
+      q[i + k] = offset[i + k] + a * sn[k];
+      qd[i + k] = a * w * cs[k];
+      qdd[i + k] = -a * w * w * sn[k];
+    }
+  }
 }
 
 bool Reference::IsValid(std::string* why) const {

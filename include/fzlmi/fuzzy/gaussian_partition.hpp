@@ -30,11 +30,24 @@ class GaussianPartition {
   /// product of exp(+-b) and precomputed exp(-(2j - 1) a).
   void EvaluateNormalized(double z, double* mu) const;
   /// EvaluateNormalized for a partition of exactly M sets (precondition: M == size()), inline
-  /// so that a caller evaluating several variables overlaps their exp() latencies. The same
+  /// so that a caller evaluating several variables overlaps their latencies. The same
   /// operations in the same order as EvaluateNormalized, hence the same values, bit for bit
   /// (tests/fuzzy/fuzzy_basis_test.cpp).
   template <int M>
   void EvaluateNormalizedFixed(double z, double* mu) const;
+  /// The one-exp path of EvaluateNormalizedFixed split at its exp(), for a caller that takes
+  /// several variables' exponentials in one vector call: RegularExponent gives the nearest
+  /// centre ks and the exponent b (false, and nothing set, when the path does not apply: the
+  /// sets are not regular or z is not finite), RegularMemberships the normalised memberships
+  /// from r = exp(b) computed as Exp() computes it. Together the same values as
+  /// EvaluateNormalized, bit for bit.
+  template <int M>
+  bool RegularExponent(double z, int* ks, double* b) const;
+  template <int M>
+  void RegularMemberships(int ks, double r, double* mu) const;
+  /// The exp() of the one-exp path: glibc's vector exp (lane 0) where available
+  /// (src/core/vector_math.hpp), so that one value and a vector call of two give the same bits.
+  static double Exp(double b);
   /// True when EvaluateNormalized takes the one-exp path.
   bool regular() const { return regular_; }
 
@@ -49,17 +62,20 @@ class GaussianPartition {
 };
 
 template <int M>
-inline void GaussianPartition::EvaluateNormalizedFixed(double z, double* mu) const {
+inline bool GaussianPartition::RegularExponent(double z, int* ks, double* b) const {
   static_assert(M >= 1, "at least one set");
-  if (!regular_ || !std::isfinite(z)) {
-    EvaluateNormalizedGeneral(z, mu);
-    return;
-  }
+  if (!regular_ || !std::isfinite(z)) return false;
   // The arithmetic of EvaluateNormalized (gaussian_partition.cpp) with the set count known.
   const double pos = (z - c0_) * inv_delta_;
-  const int ks = pos <= 0.0 ? 0 : (pos >= M - 1 ? M - 1 : static_cast<int>(pos + 0.5));
-  const double u = z - (c0_ + ks * delta_);
-  const double r = std::exp(b_scale_ * u);
+  const int k = pos <= 0.0 ? 0 : (pos >= M - 1 ? M - 1 : static_cast<int>(pos + 0.5));
+  const double u = z - (c0_ + k * delta_);
+  *ks = k;
+  *b = b_scale_ * u;
+  return true;
+}
+
+template <int M>
+inline void GaussianPartition::RegularMemberships(int ks, double r, double* mu) const {
   const double rinv = 1.0 / r;
   const double* sf = step_factor_.data();
   if constexpr (M == 3) {  // the loops below, unrolled for each nearest centre (w = 1 * f is f)
@@ -103,6 +119,17 @@ inline void GaussianPartition::EvaluateNormalizedFixed(double z, double* mu) con
   }
   const double inv = 1.0 / sum;
   for (int k = 0; k < M; ++k) mu[k] *= inv;
+}
+
+template <int M>
+inline void GaussianPartition::EvaluateNormalizedFixed(double z, double* mu) const {
+  int ks;
+  double b;
+  if (!RegularExponent<M>(z, &ks, &b)) {
+    EvaluateNormalizedGeneral(z, mu);
+    return;
+  }
+  RegularMemberships<M>(ks, Exp(b), mu);
 }
 
 }  // namespace fzlmi::fuzzy

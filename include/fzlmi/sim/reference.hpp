@@ -4,7 +4,6 @@
 /// q_r,i(t) = offset_i + a_i sin(w_i t) (the paper's q_r = [2 sin 3t, 2 sin 3t]).
 
 #include <Eigen/Core>
-#include <cmath>
 #include <string>
 
 namespace fzlmi::sim {
@@ -22,29 +21,10 @@ struct Reference {
   int joints() const { return static_cast<int>(set_point.size()); }
   bool IsValid(std::string* why) const;
 
-  /// q_r, qd_r, qdd_r at time t (arrays of joints() entries).
-  void Evaluate(double t, double* q, double* qd, double* qdd) const {
-    const int n = joints();
-    if (kind == Kind::kRegulation) {
-      for (int i = 0; i < n; ++i) {
-        q[i] = set_point[i];
-        qd[i] = 0.0;
-        qdd[i] = 0.0;
-      }
-      return;
-    }
-    double sn = 0.0, cs = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double w = frequency[i], a = amplitude[i];
-      if (i == 0 || w != frequency[i - 1]) {  // joints sharing a frequency share sin and cos
-        sn = std::sin(w * t);
-        cs = std::cos(w * t);
-      }
-      q[i] = offset[i] + a * sn;
-      qd[i] = a * w * cs;
-      qdd[i] = -a * w * w * sn;
-    }
-  }
+  /// q_r, qd_r, qdd_r at time t (arrays of joints() entries). sin(w_i t) and cos(w_i t) come
+  /// from the vector math of src/core/vector_math.hpp, two joints per call (the same value for a
+  /// phase whichever joint or pair it is evaluated with).
+  void Evaluate(double t, double* q, double* qd, double* qdd) const;
 };
 
 const char* ToString(Reference::Kind k);
