@@ -40,14 +40,35 @@ struct VerifyFlags {
 // Given a config, verify certifies it first, exactly as `fzlmi certify CONFIG` would (the
 // same reader, design::ReadCertifySetup, and the same solver), and reads the certificate
 // back through its JSON so that the campaign sees what a certificate file would hold.
-certify::CertificateView CertifyConfigForVerify(const std::string& config_file) {
+certify::CertificateView CertifyConfigForVerify(const std::string& config_file,
+                                                std::shared_ptr<const design::LambdaSet>* set) {
   const io::Config config = io::Config::Load(config_file);
   const io::ConfigNode root = config.Root();
   const design::CertifySetup setup = design::ReadCertifySetup(root, design::CertifyOverrides{});
   for (const char* other : {"simulation", "design", "verify"}) root.Skip(other);
   config.RejectUnknownKeys();
   const design::Certificate cert = design::CertifyAsConfigured(setup);
+  *set = std::make_shared<design::LambdaSet>(setup.set);
   return certify::ReadCertificateJson(design::CertificateToJson(cert), config_file + " (certified by verify)");
+}
+
+// The config's own set, when a given certificate names it (its `set` is the description the
+// config's uncertainty_set gives): the envelope the model draws are kept in. A SPEC grid name
+// needs no config (the Verifier rebuilds it); a config whose certify sections do not read
+// gives none (the report then says the draws are not restricted).
+std::shared_ptr<const design::LambdaSet> ConfigSetNamed(const std::string& config_file, const std::string& name) {
+  try {
+    design::ParseGridSpec(name);
+    return nullptr;
+  } catch (const InputError&) {
+  }
+  try {
+    const io::Config config = io::Config::Load(config_file);
+    const design::CertifySetup setup = design::ReadCertifySetup(config.Root(), design::CertifyOverrides{});
+    if (setup.set.description == name) return std::make_shared<design::LambdaSet>(setup.set);
+  } catch (const InputError&) {
+  }
+  return nullptr;
 }
 
 std::string Slurp(const std::string& path) {
@@ -125,8 +146,9 @@ int RunVerify(const VerifyFlags& f) {
   bool certified_here = false;
   if (certificate_given) {
     cert = certify::ReadCertificateJson(text, f.input);
+    settings.certified_set = ConfigSetNamed(config_file, cert.set);
   } else {
-    cert = CertifyConfigForVerify(config_file);
+    cert = CertifyConfigForVerify(config_file, &settings.certified_set);
     certified_here = true;
     if (cert.status != "certified") {
       std::string why;

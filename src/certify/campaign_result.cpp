@@ -10,6 +10,8 @@ void Reduce(CampaignResult* r) {
   r->violating_runs = r->incomplete_runs = 0;
   r->runs_outside_set = r->violating_runs_outside_set = 0;
   r->worst_violating_run = -1;
+  r->rejected_draws = r->rejected_coupling = r->rejected_input_gain = 0;
+  r->runs_redrawn = r->nominal_fallbacks = r->runs_outside_envelope = r->runs_placed_on_envelope = 0;
   double worst_violation = 0.0;
   for (int i = 0; i < r->runs; ++i) {
     const RunSummary& s = r->per_run[static_cast<size_t>(i)];
@@ -41,6 +43,14 @@ void Reduce(CampaignResult* r) {
       D.gamma_time = d.gamma_time;
       r->gamma_run = i;
     }
+    const RunScenario& sc = s.scenario;
+    r->rejected_draws += sc.rejected_draws;
+    r->rejected_coupling += sc.rejected_coupling;
+    r->rejected_input_gain += sc.rejected_input_gain;
+    r->runs_redrawn += sc.rejected_draws > 0;
+    r->nominal_fallbacks += sc.nominal_fallback;
+    r->runs_outside_envelope += sc.outside_envelope;
+    r->runs_placed_on_envelope += sc.placed_on_envelope;
     if (s.violated) ++r->violating_runs;
     if (s.left_certified_set()) {
       ++r->runs_outside_set;

@@ -48,7 +48,43 @@ bool SamplingOptions::IsValid(std::string* why) const {
     return fail("masses and lengths must be finite and > 0");
   if (!(mass_tolerance >= 0.0 && mass_tolerance < 1.0) || !(length_tolerance >= 0.0 && length_tolerance < 1.0))
     return fail("tolerances must be in [0, 1)");
+  if (max_model_draws < 1) return fail("max_model_draws must be >= 1");
+  if (envelope.available) {
+    const auto& e = envelope;
+    if (!std::isfinite(e.coupling_lower) || !std::isfinite(e.coupling_upper) || e.coupling_lower > e.coupling_upper)
+      return fail("model envelope: the coupling range must be finite with lower <= upper");
+    if (e.input_gain && (!e.g_lower.allFinite() || !e.g_upper.allFinite() || (e.g_upper - e.g_lower).minCoeff() < 0.0))
+      return fail("model envelope: the input-gain ranges must be finite with lower <= upper");
+    if (!(e.tolerance >= 0.0) || !std::isfinite(e.tolerance)) return fail("model envelope: tolerance must be >= 0");
+  }
   return true;
+}
+
+TwoLinkGainRange TwoLinkGains(const Eigen::VectorXd& m, const Eigen::VectorXd& l) {
+  // det M = l1^2 l2^2 m2 (m1 + m2 sin^2(q1 - q2)); the extremes are at sin^2 in {0, 1}.
+  TwoLinkGainRange g;
+  g.coupling_max = 1.0 / (m(0) * l(0) * l(1));
+  g.g_min(0) = 1.0 / (l(0) * l(0) * (m(0) + m(1)));
+  g.g_max(0) = 1.0 / (l(0) * l(0) * m(0));
+  g.g_min(1) = 1.0 / (l(1) * l(1) * m(1));
+  g.g_max(1) = (m(0) + m(1)) / (l(1) * l(1) * m(0) * m(1));
+  return g;
+}
+
+unsigned EnvelopeRejection(const ModelEnvelope& e, const Eigen::VectorXd& masses, const Eigen::VectorXd& lengths) {
+  if (!e.available || masses.size() != 2 || lengths.size() != 2) return 0u;
+  const TwoLinkGainRange g = TwoLinkGains(masses, lengths);
+  const double tol = e.tolerance;
+  auto below = [tol](double v, double bound) { return v <= bound + tol * std::abs(bound); };
+  unsigned why = 0u;
+  // g12 ranges over [-c, c]: inside when c <= upper and -c >= lower.
+  const bool coupling_ok = below(g.coupling_max, e.coupling_upper) && below(g.coupling_max, -e.coupling_lower);
+  if (!coupling_ok) why |= kRejectCoupling;
+  if (e.input_gain) {
+    for (int i = 0; i < 2; ++i)
+      if (!below(g.g_max(i), e.g_upper(i)) || !below(-g.g_min(i), -e.g_lower(i))) why |= kRejectInputGain;
+  }
+  return why;
 }
 
 namespace {
@@ -102,28 +138,66 @@ RunScenario SampleRun(const SamplingOptions& o, std::uint64_t seed, int index) {
   if (s.perturbation == PerturbationKind::kCouplingExtreme && (!o.coupling_extremes || !two_link))
     s.perturbation = PerturbationKind::kVertex;
 
-  // Model parameters.
-  s.masses = o.masses;
-  s.lengths = o.lengths;
-  for (int i = 0; i < n; ++i) {
-    double dm = 0.0, dl = 0.0;
-    switch (s.perturbation) {
-      case PerturbationKind::kInterior:
-        dm = r.Uniform(-1.0, 1.0);
-        dl = r.Uniform(-1.0, 1.0);
-        break;
-      case PerturbationKind::kVertex:
-        dm = r.Sign();
-        dl = r.Sign();
-        break;
-      case PerturbationKind::kCouplingExtreme:
-        // |g12| at q1 = q2 is 1 / (l1 l2 m1): smallest m1, l1, l2; m2 at a random end.
-        dm = i == 0 ? -1.0 : r.Sign();
-        dl = -1.0;
-        break;
+  // Model parameters, drawn until the arm is inside the certificate's envelope (rejection
+  // sampling from the run's own stream: the first draw is the unrestricted one, so a run
+  // whose first draw is inside is the run an unrestricted campaign would have drawn).
+  const double tm = o.mass_tolerance, tl = o.length_tolerance;
+  auto draw_model = [&](int attempt) {
+    s.masses = o.masses;
+    s.lengths = o.lengths;
+    for (int i = 0; i < n; ++i) {
+      double dm = 0.0, dl = 0.0;
+      switch (s.perturbation) {
+        case PerturbationKind::kInterior:
+          dm = r.Uniform(-1.0, 1.0);
+          dl = r.Uniform(-1.0, 1.0);
+          break;
+        case PerturbationKind::kVertex:
+          dm = r.Sign();
+          dl = r.Sign();
+          break;
+        case PerturbationKind::kCouplingExtreme:
+          // |g12| at q1 = q2 is 1 / (l1 l2 m1): smallest m1, l1, l2; m2 at a random end (on
+          // later attempts anywhere in its range).
+          dm = i == 0 ? -1.0 : (attempt == 0 ? r.Sign() : r.Uniform(-1.0, 1.0));
+          dl = -1.0;
+          break;
+      }
+      s.masses(i) *= 1.0 + tm * dm;
+      s.lengths(i) *= 1.0 + tl * dl;
     }
-    s.masses(i) *= 1.0 + o.mass_tolerance * dm;
-    s.lengths(i) *= 1.0 + o.length_tolerance * dl;
+    if (s.perturbation == PerturbationKind::kCouplingExtreme && o.envelope.available) {
+      // Beyond the envelope's coupling: raise m1, l1, l2 by one common factor (within their
+      // boxes) until 1 / (m1 l1 l2) is the envelope's extreme, so the run sits on it.
+      const double cap = std::min(o.envelope.coupling_upper, -o.envelope.coupling_lower);
+      const double c = 1.0 / (s.masses(0) * s.lengths(0) * s.lengths(1));
+      if (cap > 0.0 && c > cap) {
+        const double f = std::cbrt(c / cap);
+        s.masses(0) = std::min(s.masses(0) * f, o.masses(0) * (1.0 + tm));
+        s.lengths(0) = std::min(s.lengths(0) * f, o.lengths(0) * (1.0 + tl));
+        s.lengths(1) = std::min(s.lengths(1) * f, o.lengths(1) * (1.0 + tl));
+        s.placed_on_envelope = true;
+      }
+    }
+  };
+  for (int attempt = 0;; ++attempt) {
+    s.placed_on_envelope = false;
+    draw_model(attempt);
+    const unsigned why = two_link ? EnvelopeRejection(o.envelope, s.masses, s.lengths) : 0u;
+    if (why == 0u) break;
+    ++s.rejected_draws;
+    if (why & kRejectCoupling) ++s.rejected_coupling;
+    if (why & kRejectInputGain) ++s.rejected_input_gain;
+    if (attempt + 1 >= o.max_model_draws) {
+      if (EnvelopeRejection(o.envelope, o.masses, o.lengths) == 0u) {
+        s.masses = o.masses;
+        s.lengths = o.lengths;
+        s.nominal_fallback = true;
+      } else {
+        s.outside_envelope = true;  // not even the nominal arm is inside: kept and reported
+      }
+      break;
+    }
   }
 
   // Reference.

@@ -316,6 +316,47 @@ Verifier::Verifier(const sim::Scenario& scenario, const CertificateView& certifi
   settings_.sampling.q0 = in.q0;
   settings_.sampling.masses = Eigen::Vector2d(scenario_.robot.m1, scenario_.robot.m2);
   settings_.sampling.lengths = Eigen::Vector2d(scenario_.robot.l1, scenario_.robot.l2);
+  settings_.sampling.envelope = ModelEnvelope{};
+  std::shared_ptr<const design::LambdaSet> set = settings_.certified_set;
+  if (!set) {
+    try {
+      set = std::make_shared<design::LambdaSet>(design::MakeSpecGrid(design::ParseGridSpec(certificate_.set)));
+    } catch (const InputError&) {
+      envelope_note_ = "the certificate's set '" + certificate_.set +
+                       "' is not a SPEC grid and the config's set was not given: model draws are not restricted";
+    }
+  }
+  if (set) {
+    if (set->n != 2 || set->points.empty()) {
+      envelope_note_ = "the certificate's set '" + set->description + "' is not a two-joint set: model draws are not restricted";
+    } else {
+      // The set's coupling (off-diagonal of H) and, for obd, its g* (Delta = diag(g*) D - I).
+      ModelEnvelope& e = settings_.sampling.envelope;
+      e.available = true;
+      e.source = set->description;
+      e.coupling_lower = std::numeric_limits<double>::infinity();
+      e.coupling_upper = -std::numeric_limits<double>::infinity();
+      e.input_gain = certificate_.condition == "obd";
+      e.g_lower.setConstant(std::numeric_limits<double>::infinity());
+      e.g_upper.setConstant(-std::numeric_limits<double>::infinity());
+      for (const auto& p : set->points) {
+        for (const double h : {p.H(0, 1), p.H(1, 0)}) {
+          e.coupling_lower = std::min(e.coupling_lower, h);
+          e.coupling_upper = std::max(e.coupling_upper, h);
+        }
+        if (e.input_gain)
+          for (int i = 0; i < 2; ++i) {
+            e.g_lower(i) = std::min(e.g_lower(i), p.g_star(i));
+            e.g_upper(i) = std::max(e.g_upper(i), p.g_star(i));
+          }
+      }
+      // Scaled up, the set covers a proportionally stronger coupling; scaled down, the plant's
+      // coupling is scaled with it (CouplingScaledArm), so the arm's own range is compared.
+      const double grow = std::max(1.0, certificate_.scale);
+      e.coupling_lower *= grow;
+      e.coupling_upper *= grow;
+    }
+  }
   if (!settings_.sampling.IsValid(&why)) throw InputError("verify sampling: " + why);
 }
 

@@ -155,6 +155,32 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
                    {"mass_tolerance", so.mass_tolerance},
                    {"length_tolerance", so.length_tolerance},
                    {"coupling_extremes", so.coupling_extremes}};
+  {
+    const ModelEnvelope& e = so.envelope;
+    json env;
+    env["available"] = e.available;
+    if (e.available) {
+      env["source"] = e.source;
+      env["coupling"] = {e.coupling_lower, e.coupling_upper};
+      env["input_gain"] = e.input_gain ? json{{"lower", Vec(e.g_lower)}, {"upper", Vec(e.g_upper)}} : json(nullptr);
+    } else {
+      env["note"] = v.envelope_note();
+    }
+    env["rejected_draws"] = r.rejected_draws;
+    env["rejected_by_reason"] = {{"coupling", r.rejected_coupling}, {"input_gain", r.rejected_input_gain}};
+    env["runs_redrawn"] = r.runs_redrawn;
+    env["nominal_fallbacks"] = r.nominal_fallbacks;
+    env["runs_placed_on_envelope"] = r.runs_placed_on_envelope;
+    env["runs_outside_envelope"] = r.runs_outside_envelope;
+    env["max_model_draws"] = so.max_model_draws;
+    env["meaning"] =
+        "masses and lengths are drawn until the arm's coupling g12(q) (and, for obd, its g_ii(q)) over every pose lies "
+        "in the range the certificate's set covers; each rejected draw is drawn again from the run's own stream "
+        "(coupling: |g12| = 1/(m1 l1 l2) beyond the set's coupling; input_gain: g_ii beyond the set's g*); the "
+        "strongest-coupling runs whose tolerance corner lies beyond the set's coupling are moved onto its extreme "
+        "(runs_placed_on_envelope)";
+    j["sampling"]["model_envelope"] = env;
+  }
   j["certificate"] = {{"status", cert.status},     {"condition", cert.condition}, {"condition_form", cert.condition_form},
                       {"route", cert.route},       {"mode", cert.mode},           {"set", cert.set},
                       {"scale", cert.scale},       {"margin", Num(cert.margin)},  {"P", Mat(cert.P)},
@@ -178,6 +204,10 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
                     {"qdd_r_bound", sc.reference.AccelerationBound()},
                     {"masses", Vec(sc.masses)},
                     {"lengths", Vec(sc.lengths)},
+                    {"rejected_draws", sc.rejected_draws},
+                    {"nominal_fallback", sc.nominal_fallback},
+                    {"outside_envelope", sc.outside_envelope},
+                    {"placed_on_envelope", sc.placed_on_envelope},
                     {"x0", Vec(sc.x0)},
                     {"x_hat0", Vec(sc.xhat0)},
                     {"termination", rs.termination},
@@ -434,6 +464,27 @@ void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const Report
     md << "| " << ToString(kind) << " | " << (w.checked() ? Fmt(w.ratio) : "not checked") << " | "
        << (w.checked() ? std::to_string(w.run) : "") << " | " << (w.checked() ? Fmt(w.time) : "") << " | "
        << w.violations << " | " << CheckMeaning(kind) << " |\n";
+  }
+  {
+    const ModelEnvelope& e = v.settings().sampling.envelope;
+    md << "\nModel draws: ";
+    if (e.available) {
+      md << "masses and lengths kept inside the certificate's set " << e.source << " (coupling g12 in ["
+         << Fmt(e.coupling_lower) << ", " << Fmt(e.coupling_upper) << "]";
+      if (e.input_gain)
+        md << ", g_11 in [" << Fmt(e.g_lower(0)) << ", " << Fmt(e.g_upper(0)) << "], g_22 in [" << Fmt(e.g_lower(1))
+           << ", " << Fmt(e.g_upper(1)) << "]";
+      md << " over every pose): " << r.rejected_draws << " draws rejected (" << r.rejected_coupling << " for the coupling, "
+         << r.rejected_input_gain << " for the input gains) in " << r.runs_redrawn << " runs, redrawn from each run's own stream";
+      if (r.runs_placed_on_envelope)
+        md << "; " << r.runs_placed_on_envelope << " strongest-coupling runs placed on the set's extreme coupling (their "
+           << "tolerance corner lies beyond it)";
+      if (r.nominal_fallbacks) md << "; " << r.nominal_fallbacks << " runs found no draw inside and use the nominal arm";
+      if (r.runs_outside_envelope) md << "; **" << r.runs_outside_envelope << " runs use a model outside the set** (not even the nominal arm is inside)";
+      md << ".\n";
+    } else {
+      md << "not restricted (" << v.envelope_note() << ").\n";
+    }
   }
   if (r.runs_outside_set > 0)
     md << "\n**" << r.runs_outside_set << " of " << r.runs << " runs left the certified set** (the derived condition "

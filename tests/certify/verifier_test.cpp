@@ -168,6 +168,37 @@ TEST(Verifier, CertificateAndConfigMustDescribeTheSameLoop) {
   }
 }
 
+TEST(Verifier, ModelDrawsAreKeptInsideTheCertificatesSet) {
+  // The sf fixture certifies SPEC's paper:9,3,3 (nominal arm: g12 in [-1, 1]); the obd one
+  // paper:5,2,2, whose Delta also needs g* = g_ii - eps in its range.
+  const sim::Scenario sc = testing::PaperScenario();
+  const Verifier sf(sc, SfCertificate(), FastSettings(sc, 60));
+  const ModelEnvelope& e = sf.settings().sampling.envelope;
+  ASSERT_TRUE(e.available) << sf.envelope_note();
+  EXPECT_EQ(e.source, "paper:9,3,3");
+  EXPECT_DOUBLE_EQ(e.coupling_lower, -1.0);
+  EXPECT_DOUBLE_EQ(e.coupling_upper, 1.0);
+  EXPECT_FALSE(e.input_gain);
+  const Verifier obd(sc, testing::ObdCertificate(), FastSettings(sc, 60));
+  const ModelEnvelope& eo = obd.settings().sampling.envelope;
+  ASSERT_TRUE(eo.input_gain);
+  EXPECT_NEAR(eo.g_lower(0), 0.4, 1e-12);
+  EXPECT_NEAR(eo.g_upper(1), 2.1, 1e-12);
+  for (int k = 0; k < 60; ++k) {
+    const RunScenario s = sf.Draw(k);
+    EXPECT_EQ(EnvelopeRejection(e, s.masses, s.lengths), 0u) << "run " << k;
+    EXPECT_LE(TwoLinkGains(s.masses, s.lengths).coupling_max, 1.0 + 1e-12) << "run " << k;
+    const RunScenario so = obd.Draw(k);
+    EXPECT_EQ(EnvelopeRejection(eo, so.masses, so.lengths), 0u) << "run " << k;
+  }
+  // A set that is not a SPEC grid and not given: not restricted, and said so.
+  CertificateView other = SfCertificate();
+  other.set = "config set of some other file";
+  const Verifier un(sc, other, FastSettings(sc, 4));
+  EXPECT_FALSE(un.settings().sampling.envelope.available);
+  EXPECT_NE(un.envelope_note().find("not restricted"), std::string::npos);
+}
+
 TEST(CouplingScaledArm, ScalesOnlyTheOffDiagonalOfG) {
   robot::TwoLinkArmOptions o;
   auto arm = std::make_shared<robot::TwoLinkArm>(o);

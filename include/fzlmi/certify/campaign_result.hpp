@@ -53,6 +53,12 @@ struct CampaignResult {
   int violating_runs_outside_set = 0;        ///< violating runs among them
   int incomplete_runs = 0;                   ///< diverged or stopped before t_end
   int worst_violating_run = -1;              ///< the run with the largest ratio among violating runs (-1: none)
+  /// Model draws rejected for leaving the certificate's envelope (run_sampling.hpp), in all
+  /// and by reason; runs that needed a redraw; runs that fell back to the nominal arm; runs
+  /// whose model is outside the envelope all the same (not even the nominal arm is inside).
+  long long rejected_draws = 0, rejected_coupling = 0, rejected_input_gain = 0;
+  int runs_redrawn = 0, nominal_fallbacks = 0, runs_outside_envelope = 0;
+  int runs_placed_on_envelope = 0;  ///< strongest-coupling runs moved onto the envelope's extreme
 
   bool violated() const { return violating_runs > 0 || incomplete_runs > 0; }
 };

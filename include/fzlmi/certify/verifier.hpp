@@ -24,6 +24,7 @@
 #include "fzlmi/certify/checks.hpp"
 #include "fzlmi/certify/run_sampling.hpp"
 #include "fzlmi/certify/certificate_view.hpp"
+#include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
 #include "fzlmi/sim/scenario.hpp"
 
@@ -72,6 +73,10 @@ struct VerifySettings {
   /// Samples between two evaluations of the diagnostics (eigenvalues at the actual point).
   int diagnostic_stride = 250;
   double trace_interval = 0.01; ///< s between points of the worst run's trace
+  /// The certificate's set, when the caller has it (the config's uncertainty_set); without
+  /// it the set is rebuilt from the certificate's `set` when that names a SPEC grid. It gives
+  /// the envelope the model draws are kept in (ModelEnvelope).
+  std::shared_ptr<const design::LambdaSet> certified_set;
   bool IsValid(std::string* why) const;
 };
 
@@ -101,6 +106,8 @@ class Verifier {
   const CertificateView& certificate() const { return certificate_; }
   const sim::Scenario& scenario() const { return scenario_; }
   double coupling_scale() const { return coupling_scale_; }
+  /// Why the model draws are not restricted (empty when settings().sampling.envelope is available).
+  const std::string& envelope_note() const { return envelope_note_; }
 
  private:
   sim::Scenario scenario_;      ///< the config's loop with the certificate's gains and P
@@ -109,6 +116,7 @@ class Verifier {
   CertifiedClaims claims_;
   double coupling_scale_ = 1.0;
   bool observer_ = true;
+  std::string envelope_note_;
 };
 
 /// The claims of a certificate: bounds (corrected or printed forms), decrease inequality,
