@@ -153,7 +153,7 @@ class CheckObserver final : public sim::SampleObserver<2> {
     Vec2 f_star;
     if (observer_) {
       const Vec2 q(s.x(0), s.x(2)), qdh(s.x_hat(1), s.x_hat(3));
-      plant_->Drift(q, qdh, &f_star);
+      plant_->DriftAtPose(s.robot, q, qdh, &f_star);  // the sample's terms are at the same q
     } else {
       f_star = s.robot.F;
     }

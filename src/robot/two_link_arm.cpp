@@ -136,10 +136,15 @@ void TwoLinkArm::InertialTerms(const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec*
   // everything else follows by angle addition (the hot path of the simulation). The constant
   // factors are precomputed with the grouping of the expressions they replace
   // ((m1 + m2) l1 l1 = ((m1 + m2) l1) l1, ...), so precomputing them changes no value.
-  const auto& o = options_;
   const double angles[2] = {q(0), q(1)};
   double sn[2], cs[2];
   internal::SinCos2(angles, sn, cs);
+  InertialTermsAt(sn, cs, q, qd, M, c, g, tau_c, G);
+}
+
+void TwoLinkArm::InertialTermsAt(const double* sn, const double* cs, const Vec& q, const Vec& qd, Mat* M, Vec* c,
+                                 Vec* g, Vec* tau_c, Mat* G) const {
+  const auto& o = options_;
   const double s1 = sn[0], c1 = cs[0], s2 = sn[1], c2 = cs[1];
   const double cd = s1 * s2 + c1 * c2;  // cos(q1 - q2), as printed
   const double sd = s1 * c2 - c1 * s2;  // sin(q1 - q2)
@@ -165,7 +170,9 @@ void TwoLinkArm::InertialTerms(const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec*
 
 void TwoLinkArm::Evaluate(const Vec& q, const Vec& qd, ModelTerms<2>* t) const {
   const auto& o = options_;
-  InertialTerms(q, qd, &t->M, &t->c, &t->g, &t->tau_c, &t->G);
+  const double angles[2] = {q(0), q(1)};
+  internal::SinCos2(angles, t->sin_q.data(), t->cos_q.data());
+  InertialTermsAt(t->sin_q.data(), t->cos_q.data(), q, qd, &t->M, &t->c, &t->g, &t->tau_c, &t->G);
   if (HasTauD(o.uncertainty)) {
     for (int i = 0; i < 2; ++i) t->tau_d(i) = o.coulomb(i) * Sign(qd(i), o.sign_smoothing);
   } else {
@@ -179,6 +186,13 @@ void TwoLinkArm::Drift(const Vec& q, const Vec& qd, Vec* F) const {
   Mat M, G;
   Vec c, g, tau_c;
   InertialTerms(q, qd, &M, &c, &g, &tau_c, &G);
+  F->noalias() = -G * (c + g + tau_c);
+}
+
+void TwoLinkArm::DriftAtPose(const ModelTerms<2>& at_q, const Vec& q, const Vec& qd, Vec* F) const {
+  Mat M, G;
+  Vec c, g, tau_c;
+  InertialTermsAt(at_q.sin_q.data(), at_q.cos_q.data(), q, qd, &M, &c, &g, &tau_c, &G);
   F->noalias() = -G * (c + g + tau_c);
 }
 

@@ -175,6 +175,14 @@ TEST(TwoLinkArm, DriftIsEvaluatesF) {
         Eigen::Vector2d F;
         arm->Drift(q, qd, &F);
         EXPECT_EQ(F, t.F);
+        // At the pose of t with another velocity: the same value as Drift there.
+        const Eigen::Vector2d qd2(-0.5 * a, 3.0 + a);
+        Eigen::Vector2d Fp, Fq;
+        arm->DriftAtPose(t, q, qd2, &Fp);
+        arm->Drift(q, qd2, &Fq);
+        EXPECT_EQ(Fp, Fq);
+        EXPECT_NEAR(t.sin_q(0), std::sin(q(0)), 1e-15);
+        EXPECT_NEAR(t.cos_q(1), std::cos(q(1)), 1e-15);
         Eigen::VectorXd Fd;
         dyn.Drift(q, qd, &Fd);
         EXPECT_EQ(Eigen::Vector2d(Fd), t.F);

@@ -54,6 +54,9 @@ class CouplingScaledArm final : public robot::BasicManipulator<2> {
   void Evaluate(const Vec& q, const Vec& qd, robot::ModelTerms<2>* t) const override;
   /// The arm's F (the scale changes G only).
   void Drift(const Vec& q, const Vec& qd, Vec* F) const override { arm_->Drift(q, qd, F); }
+  void DriftAtPose(const robot::ModelTerms<2>& at_q, const Vec& q, const Vec& qd, Vec* F) const override {
+    arm_->DriftAtPose(at_q, q, qd, F);
+  }
   double scale() const { return scale_; }
 
  private:

@@ -38,6 +38,9 @@ struct ModelTerms {
   Mat G;      ///< G = M^-1 of (2)
   Vec F;      ///< F = -M^-1 (c + g + tau_c) of (2)
   Vec d;      ///< d = -M^-1 tau_d of (2)
+  /// sin q_i and cos q_i as the model computed them, for models whose terms use them
+  /// (TwoLinkArm); DriftAtPose reuses them. Unset (size 0 for N = Dynamic) otherwise.
+  Vec sin_q, cos_q;
 
   void Resize(int n) {
     M.resize(n, n);
@@ -105,6 +108,12 @@ class BasicManipulator {
     Evaluate(q, qd, &t);
     *F = t.F;
   }
+
+  /// Drift(q, qd) where `at_q` holds Evaluate's terms at the same q (any velocity): models
+  /// that can reuse what depends on q alone (TwoLinkArm: sin and cos of q) do, with the same
+  /// value as Drift. The verification's f* = F(q, qd-hat) is evaluated at every sample at the
+  /// pose of the sample's own terms.
+  virtual void DriftAtPose(const ModelTerms<N>& /*at_q*/, const Vec& q, const Vec& qd, Vec* F) const { Drift(q, qd, F); }
 
   /// qdd of (1) for the torque u: F + G u + d.
   Vec Acceleration(const Vec& q, const Vec& qd, const Vec& u) const {

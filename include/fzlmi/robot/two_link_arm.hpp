@@ -61,12 +61,17 @@ class TwoLinkArm final : public BasicManipulator<2> {
   void Evaluate(const Vec& q, const Vec& qd, ModelTerms<2>* t) const override;
   /// F alone, by the same operations as Evaluate (so the same value).
   void Drift(const Vec& q, const Vec& qd, Vec* F) const override;
+  /// Drift with the sin and cos of q taken from `at_q` (Evaluate at the same q): the same value.
+  void DriftAtPose(const ModelTerms<2>& at_q, const Vec& q, const Vec& qd, Vec* F) const override;
 
   const TwoLinkArmOptions& options() const { return options_; }
 
  private:
   /// M, c, g, tau_c and G of Evaluate (what F needs).
   void InertialTerms(const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec* g, Vec* tau_c, Mat* G) const;
+  /// The same from sn = sin q, cs = cos q (as InertialTerms computes them).
+  void InertialTermsAt(const double* sn, const double* cs, const Vec& q, const Vec& qd, Mat* M, Vec* c, Vec* g,
+                       Vec* tau_c, Mat* G) const;
   TwoLinkArmOptions options_;
   // Constant factors of Evaluate, grouped as its expressions group them (left to right), so
   // that precomputing them changes no rounding: (m1 + m2) l1 l1, m2 l1 l2, -m2 l1 l2, m2 l2 l2,
