@@ -153,6 +153,17 @@ TEST_F(VerifyCommand, AConfigIsCertifiedFirstAsCertifyWould) {
   EXPECT_EQ(jt["certified_here"], false);
   EXPECT_EQ(jd["worst"].dump(), jt["worst"].dump());
   EXPECT_EQ(jd["per_run"].dump(), jt["per_run"].dump());
+  // The model draws are kept in the config's own set on both paths (its coupling from the
+  // model over q1 - q2 in [0, pi]: g12 in [-1, 1]; obd: the input gains too).
+  for (const auto* j : {&jd, &jt}) {
+    const auto& env = (*j)["sampling"]["model_envelope"];
+    ASSERT_EQ(env["available"], true) << env.dump();
+    EXPECT_EQ(env["source"], (*j)["certificate"]["set"]);
+    EXPECT_NEAR(env["coupling"][0].get<double>(), -1.0, 1e-12);
+    EXPECT_NEAR(env["coupling"][1].get<double>(), 1.0, 1e-12);
+    EXPECT_TRUE(env["input_gain"].is_object());
+  }
+  EXPECT_EQ(jd["sampling"]["model_envelope"].dump(), jt["sampling"]["model_envelope"].dump());
 
   const auto refused = RunCli(args(unscaled, dir_ / "refused", false));
   EXPECT_EQ(refused.status, 2) << refused.err;
