@@ -41,6 +41,7 @@ struct SolveArgs {
   std::string schur = "auto";
   double min_radius = lmi::VerificationOptions().min_infeasibility_radius;
   bool verbose = false;
+  bool no_block_generation = false;
 };
 
 struct ExportArgs {
@@ -100,6 +101,7 @@ int RunSolve(const SolveArgs& a) {
   opt.margin_tolerance = a.margin_tol;
   opt.num_threads = a.threads;
   opt.verbose = a.verbose;
+  opt.block_generation = !a.no_block_generation;
   if (a.schur == "auto") {
     opt.schur = lmi::SchurMethod::kAuto;
   } else if (a.schur == "dense") {
@@ -226,6 +228,9 @@ int RunSolve(const SolveArgs& a) {
               {"num_vars", problem.num_vars},
               {"num_blocks", static_cast<int>(problem.blocks.size())},
               {"sparse_schur", s.sparse_schur},
+              {"block_generation_rounds", s.block_generation_rounds},
+              {"active_blocks", s.active_blocks},
+              {"block_generation_fallback", s.block_generation_fallback},
               {"verification", ver},
               {"exit_status", code}};
     if (mode == lmi::SolveMode::kMaximiseMargin) j["margin"] = Num(s.margin);
@@ -243,6 +248,11 @@ int RunSolve(const SolveArgs& a) {
     std::cout << "gap: " << Fmt(s.gap, 4) << "  (relative " << Fmt(s.relative_gap, 4) << ")\n";
     std::cout << "residuals: primal " << Fmt(s.primal_residual, 4) << ", dual " << Fmt(s.dual_residual, 4) << "\n";
     std::cout << "iterations: " << s.iterations << "\n";
+    if (s.block_generation_rounds > 0) {
+      std::cout << "block_generation: " << s.block_generation_rounds << " rounds, " << s.active_blocks << " of "
+                << problem.blocks.size() << " blocks in the last problem solved"
+                << (s.block_generation_fallback ? " (fell back to the whole problem)" : "") << "\n";
+    }
     std::cout << "solve_s: " << Fmt(solve_s, 4) << "\n";
     std::cout << "verification: " << ver_line << "\n";
   }
@@ -305,6 +315,8 @@ std::function<int()> SetupSdp(CLI::App& parent) {
                     "A Farkas certificate is reported certified only if it excludes every x with ||x||_1 below this")
       ->capture_default_str();
   solve->add_flag("--verbose", sa->verbose, "One line per iteration on standard error");
+  solve->add_flag("--no-block-generation", sa->no_block_generation,
+                  "Solve the whole problem at once, never over a subset of its blocks (block generation)");
 
   auto ea = std::make_shared<ExportArgs>();
   CLI::App* exp = sdp->add_subcommand("export", "Write a SPEC benchmark family (sf, ob57, obd) as an SDPA sparse file");

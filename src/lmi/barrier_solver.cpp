@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fzlmi/core/error.hpp"
+#include "block_generation.hpp"
 #include "pd_engine.hpp"
 #include "sdp_layout.hpp"
 
@@ -52,6 +53,18 @@ bool BarrierSolverOptions::IsValid(std::string* error) const {
   if (num_threads < 0 || num_threads > 256) return fail("num_threads must be in [0, 256]");
   if (sparse_min_vars < 0) return fail("sparse_min_vars must be >= 0");
   if (!(sparse_max_density >= 0.0 && sparse_max_density <= 1.0)) return fail("sparse_max_density must be in [0, 1]");
+  if (block_generation_min_blocks < 1) return fail("block_generation_min_blocks must be >= 1");
+  if (block_generation_keep_group < 0) return fail("block_generation_keep_group must be >= 0");
+  if (block_generation_initial < 1) return fail("block_generation_initial must be >= 1");
+  if (block_generation_add < 1) return fail("block_generation_add must be >= 1");
+  if (block_generation_max_rounds < 1) return fail("block_generation_max_rounds must be >= 1");
+  if (!(block_generation_max_fraction > 0.0 && block_generation_max_fraction <= 1.0)) {
+    return fail("block_generation_max_fraction must be in (0, 1]");
+  }
+  if (!std::isfinite(block_generation_tolerance) || block_generation_tolerance < 0.0 ||
+      block_generation_tolerance >= 1.0) {
+    return fail("block_generation_tolerance must be in [0, 1)");
+  }
   return true;
 }
 
@@ -106,6 +119,10 @@ std::string BarrierSolverSummary::BriefReport() const {
   if (mode == SolveMode::kMaximiseMargin) os << ", t* = " << margin;
   os << ", objective = " << objective << ", gap = " << gap << ", " << iterations << " iterations, " << total_s
      << " s";
+  if (block_generation_rounds > 0) {
+    os << ", block generation: " << active_blocks << " of " << num_blocks << " blocks, " << block_generation_rounds
+       << " rounds" << (block_generation_fallback ? ", then the whole problem" : "");
+  }
   return os.str();
 }
 
@@ -119,7 +136,14 @@ std::string BarrierSolverSummary::FullReport() const {
      << "  variables          " << num_vars << "\n"
      << "  blocks             " << num_blocks << "\n"
      << "  Schur system       " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Eigen LLT)") << "\n"
-     << "  threads            " << num_threads << "\n";
+     << "  threads            " << num_threads << "\n"
+     << "  block generation   "
+     << (block_generation_rounds == 0 ? std::string("not used")
+                                       : std::to_string(block_generation_rounds) + " rounds, " +
+                                             std::to_string(active_blocks) + " of " + std::to_string(num_blocks) +
+                                             " blocks in the last problem solved" +
+                                             (block_generation_fallback ? " (fell back to the whole problem)" : ""))
+     << "\n";
   if (mode == SolveMode::kMaximiseMargin) os << "  margin t*          " << margin << "\n";
   os << "  objective          " << objective << "\n"
      << "  primal objective   " << primal_objective << "\n"
@@ -133,6 +157,7 @@ std::string BarrierSolverSummary::FullReport() const {
      << "  time Schur     [s] " << schur_s << "\n"
      << "  time factorise [s] " << factor_s << "\n"
      << "  time steps     [s] " << line_search_s << "\n"
+     << "  time checks    [s] " << check_s << "\n"
      << "  time total     [s] " << total_s << "\n";
   return os.str();
 }
@@ -193,6 +218,88 @@ void FillCommon(const internal::SdpLayout& L, const internal::PdEngine& e, Barri
 
 }  // namespace
 
+namespace internal {
+
+BarrierSolverResult SolveWhole(const SdpProblem& problem, SolveMode mode, const BarrierSolverOptions& o, int margin_var,
+                               const LayoutScaling* scaling) {
+  const auto t_start = Clock::now();
+  BarrierSolverResult res;
+  BarrierSolverSummary& s = res.summary;
+  s.mode = mode;
+  s.margin = std::numeric_limits<double>::quiet_NaN();
+  s.active_blocks = static_cast<int>(problem.blocks.size());
+  auto t0 = Clock::now();
+  const internal::SdpLayout L = internal::BuildLayout(problem, true, scaling);
+  s.setup_s = Since(t0);
+
+  // A variable on no block with a cost is a ray by itself.
+  if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin || mode == SolveMode::kMaxDet) {
+    for (int i : L.unused_vars) {
+      if (problem.c[i] != 0.0) {
+        res.x = Eigen::VectorXd::Zero(problem.num_vars);
+        res.x[i] = -1.0 / problem.c[i];
+        res.slack = Evaluate(problem, res.x, 0.0);
+        res.dual = Unpack(L, std::vector<double>(L.total_mat, 0.0), 1.0);
+        s.status = SolverStatus::kUnbounded;
+        s.message = "variable " + std::to_string(i + 1) + " has a cost but appears on no block";
+        s.num_vars = L.m;
+        s.num_blocks = int(L.blocks.size());
+        s.primal_objective = -std::numeric_limits<double>::infinity();
+        s.objective = s.primal_objective;
+        s.total_s = Since(t_start);
+        return res;
+      }
+    }
+  }
+
+  t0 = Clock::now();
+  internal::PdEngine e(L, o);
+  s.setup_s += Since(t0);
+  const internal::PdOutcome out = e.RunPrimalDual();
+  FillCommon(L, e, &s);
+  s.status = out.status;
+  s.message = out.message;
+  s.iterations = out.iterations;
+  s.schur_s = out.schur_s;
+  s.factor_s = out.factor_s;
+  s.line_search_s = out.line_s;
+  const double f = L.s0 * L.sc;
+  s.primal_objective = f * out.pobj;
+  s.dual_objective = f * out.dobj;
+  s.gap = s.primal_objective - s.dual_objective;
+  s.relative_gap = out.relgap;
+  s.primal_residual = out.pres;
+  s.dual_residual = out.dres;
+  res.x = L.s0 * L.d.cwiseProduct(e.x);
+  res.slack = Unpack(L, e.Z, L.s0);
+  res.dual = Unpack(L, e.Y, L.sc);
+  if (out.status == SolverStatus::kInfeasible) {
+    // Y normalised to <F_0, Y> = 1.
+    res.dual = Unpack(L, e.Y, 1.0 / (L.s0 * out.dobj));
+  } else if (out.status == SolverStatus::kUnbounded) {
+    res.x = L.d.cwiseProduct(e.ray) / L.sc;
+    res.slack = Evaluate(problem, res.x, 0.0);
+  }
+  s.objective = s.primal_objective;
+  if (mode == SolveMode::kMaximiseMargin && out.status != SolverStatus::kInfeasible &&
+      out.status != SolverStatus::kUnbounded) {
+    s.margin = res.x[margin_var];
+    const bool near_zero = std::abs(s.primal_objective) <= o.margin_tolerance &&
+                           std::abs(s.dual_objective) <= o.margin_tolerance;
+    if (out.status == SolverStatus::kOptimal && std::abs(s.margin) <= o.margin_tolerance) {
+      s.status = SolverStatus::kMarginal;
+      s.message = "margin t* is within margin_tolerance of zero: feasible, not strictly";
+    } else if (out.status != SolverStatus::kOptimal && near_zero && out.pres <= 1e-6) {
+      s.status = SolverStatus::kMarginal;
+      s.message = "margin t* is within margin_tolerance of zero (" + s.message + " at that accuracy)";
+    }
+  }
+  s.total_s = Since(t_start);
+  return res;
+}
+
+}  // namespace internal
+
 BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mode) const {
   const auto t_start = Clock::now();
   ValidateSdpProblem(problem);
@@ -220,6 +327,13 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
       }
     }
   }
+  if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin) {
+    if (!internal::SolveByBlockGeneration(problem, mode, o, margin_var, &res)) {
+      res = internal::SolveWhole(problem, mode, o, margin_var);
+    }
+    res.summary.total_s = Since(t_start);
+    return res;
+  }
   auto t0 = Clock::now();
   const internal::SdpLayout L = internal::BuildLayout(problem);
   s.setup_s = Since(t0);
@@ -242,53 +356,6 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
         return res;
       }
     }
-  }
-
-  if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin) {
-    t0 = Clock::now();
-    internal::PdEngine e(L, o);
-    s.setup_s += Since(t0);
-    const internal::PdOutcome out = e.RunPrimalDual();
-    FillCommon(L, e, &s);
-    s.status = out.status;
-    s.message = out.message;
-    s.iterations = out.iterations;
-    s.schur_s = out.schur_s;
-    s.factor_s = out.factor_s;
-    s.line_search_s = out.line_s;
-    const double f = L.s0 * L.sc;
-    s.primal_objective = f * out.pobj;
-    s.dual_objective = f * out.dobj;
-    s.gap = s.primal_objective - s.dual_objective;
-    s.relative_gap = out.relgap;
-    s.primal_residual = out.pres;
-    s.dual_residual = out.dres;
-    res.x = L.s0 * L.d.cwiseProduct(e.x);
-    res.slack = Unpack(L, e.Z, L.s0);
-    res.dual = Unpack(L, e.Y, L.sc);
-    if (out.status == SolverStatus::kInfeasible) {
-      // Y normalised to <F_0, Y> = 1.
-      res.dual = Unpack(L, e.Y, 1.0 / (L.s0 * out.dobj));
-    } else if (out.status == SolverStatus::kUnbounded) {
-      res.x = L.d.cwiseProduct(e.ray) / L.sc;
-      res.slack = Evaluate(problem, res.x, 0.0);
-    }
-    s.objective = s.primal_objective;
-    if (mode == SolveMode::kMaximiseMargin && out.status != SolverStatus::kInfeasible &&
-        out.status != SolverStatus::kUnbounded) {
-      s.margin = res.x[margin_var];
-      const bool near_zero = std::abs(s.primal_objective) <= o.margin_tolerance &&
-                             std::abs(s.dual_objective) <= o.margin_tolerance;
-      if (out.status == SolverStatus::kOptimal && std::abs(s.margin) <= o.margin_tolerance) {
-        s.status = SolverStatus::kMarginal;
-        s.message = "margin t* is within margin_tolerance of zero: feasible, not strictly";
-      } else if (out.status != SolverStatus::kOptimal && near_zero && out.pres <= 1e-6) {
-        s.status = SolverStatus::kMarginal;
-        s.message = "margin t* is within margin_tolerance of zero (" + s.message + " at that accuracy)";
-      }
-    }
-    s.total_s = Since(t_start);
-    return res;
   }
 
   // ---- analytic centre and MAXDET: phase I, then a barrier method ----

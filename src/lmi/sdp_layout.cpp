@@ -33,7 +33,18 @@ void Densify(const SdpBlock& b, const BlockCoefficient& k, double* out) {
 
 }  // namespace
 
-SdpLayout BuildLayout(const SdpProblem& p, bool scale) {
+LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& norm2, double f0_norm2) {
+  LayoutScaling s;
+  s.d = Eigen::VectorXd::Ones(norm2.size());
+  for (Eigen::Index i = 0; i < norm2.size(); ++i) s.d[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;
+  const double f0n = std::sqrt(f0_norm2);
+  s.s0 = f0n > 0.0 ? f0n : 1.0;
+  const double cn = c.cwiseProduct(s.d).norm();
+  s.sc = cn > 0.0 ? cn : 1.0;
+  return s;
+}
+
+SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixed) {
   SdpLayout L;
   L.m = p.num_vars;
   const int nb = static_cast<int>(p.blocks.size());
@@ -95,7 +106,10 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale) {
     for (std::size_t e = 0; e < lb.Stride(); ++e) f0n += L.f0[lb.mat + e] * L.f0[lb.mat + e];
   }
   f0n = std::sqrt(f0n);
-  if (scale) {
+  if (fixed) {
+    L.d = fixed->d;
+    L.s0 = fixed->s0;
+  } else if (scale) {
     for (int i = 0; i < L.m; ++i) L.d[i] = norm2[i] > 0.0 ? 1.0 / std::sqrt(norm2[i]) : 1.0;
     L.s0 = f0n > 0.0 ? f0n : 1.0;
   }
@@ -109,7 +123,10 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale) {
     for (std::size_t e = 0; e < lb.Stride(); ++e) L.f0[lb.mat + e] /= L.s0;
   }
   L.c = p.c.cwiseProduct(L.d);
-  if (scale) {
+  if (fixed) {
+    L.sc = fixed->sc;
+    L.c /= L.sc;
+  } else if (scale) {
     const double cn = L.c.norm();
     L.sc = cn > 0.0 ? cn : 1.0;
     L.c /= L.sc;

@@ -47,7 +47,21 @@ struct SdpLayout {
   double c_norm = 0.0;   ///< ||cbar||
 };
 
-/// Builds the layout. With `scale` false, d = 1, s0 = sc = 1 (kept for tests).
-SdpLayout BuildLayout(const SdpProblem& p, bool scale = true);
+/// A variable scaling (d, s0, sc as above) fixed from outside: block generation solves its
+/// relaxations in the whole problem's scaling, so that the tolerances (relative gap,
+/// residuals) mean the same as in a solve of the whole problem.
+struct LayoutScaling {
+  Eigen::VectorXd d;
+  double s0 = 1.0;
+  double sc = 1.0;
+};
+
+/// The scaling BuildLayout(p) would use, from the Frobenius norms of p's coefficients:
+/// norm2[i] = sum_b ||F_i^b||_F^2 (i = 1..m), f0_norm2 = sum_b ||F_0^b||_F^2.
+LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& norm2, double f0_norm2);
+
+/// Builds the layout. With `scale` false, d = 1, s0 = sc = 1 (kept for tests); with `fixed`,
+/// that scaling instead of p's own.
+SdpLayout BuildLayout(const SdpProblem& p, bool scale = true, const LayoutScaling* fixed = nullptr);
 
 }  // namespace fzlmi::lmi::internal

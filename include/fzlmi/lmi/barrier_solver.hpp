@@ -12,7 +12,10 @@
 ///   (Helmberg-Rendl-Vanderbei-Wolkowicz 1996; Kojima-Shindoh-Hara 1997; Monteiro 1997;
 ///   Borchers 1999 (CSDP); Todd-Toh-Tutuncu 1998). Ends with an optimal pair, a Farkas
 ///   certificate Y (primal infeasible), a primal ray (unbounded), or "marginal" when the
-///   margin t* of a margin problem is within tolerance of zero.
+///   margin t* of a margin problem is within tolerance of zero. On problems with many
+///   blocks the same method runs inside a block-generation loop (a cutting-plane /
+///   constraint-generation method: solve over a subset of the blocks, add the blocks the
+///   answer violates, repeat), whose answer is the whole problem's; see the Options.
 /// - kAnalyticCentre, kMaxDet: a barrier method with damped Newton steps from a strictly
 ///   feasible point found by a phase-I margin problem (Vandenberghe-Boyd-Wu 1998).
 
@@ -82,6 +85,37 @@ struct BarrierSolverOptions {
   bool project_dual_direction = false;
   /// kMaxDet: indices of the blocks whose log det is in the objective.
   std::vector<int> logdet_blocks;
+
+  // ---- Block generation (kMinimiseObjective, kMaximiseMargin; docs/lmi-solver.md) ----
+  // The problem is solved over a subset of its blocks (a relaxation); every left-out block
+  // is evaluated at the answer x; the violated ones are added and the relaxation solved
+  // again, until x satisfies every block. Then x is feasible, hence optimal, for the whole
+  // problem, and the relaxation's dual Y padded with zero blocks is dual feasible with the
+  // same objective: that pair is the answer. A relaxation that is infeasible gives the whole
+  // problem's Farkas certificate (padded); an unbounded one adds the blocks its ray violates.
+  // Blocks are grouped by (size, diagonal, set of variables touched); small groups (the
+  // normalisations P - tI, I - P of the SPEC families) are always kept.
+  /// Use block generation when it applies (at least block_generation_min_blocks blocks).
+  bool block_generation = true;
+  /// Only problems with at least this many blocks (below it the whole problem is cheap).
+  int block_generation_min_blocks = 200;
+  /// Groups of at most this many blocks are always in the relaxation.
+  int block_generation_keep_group = 4;
+  /// Blocks of the large groups in the first relaxation (evenly spaced within each group,
+  /// in proportion to the group sizes, at least one per group).
+  int block_generation_initial = 24;
+  /// Most violated blocks added per round (at most).
+  int block_generation_add = 24;
+  /// Relaxations solved before the whole problem is solved instead.
+  int block_generation_max_rounds = 25;
+  /// When the relaxation would hold more than this fraction of the blocks, the whole problem
+  /// is solved instead (block generation no longer pays).
+  double block_generation_max_fraction = 0.5;
+  /// A left-out block is satisfied at x when F_b(x) - tol s_b I passes a Cholesky test,
+  /// s_b = ||F_0^b||_F + sum_i |x_i| ||F_i^b||_F (scale invariant); the others ("violated or
+  /// nearly active") are candidates. A ray d is checked the same way on sum_i d_i F_i^b with
+  /// -infeasibility_tolerance in place of tol.
+  double block_generation_tolerance = 1e-9;
   /// Print one line per iteration to stderr.
   bool verbose = false;
 
@@ -103,16 +137,26 @@ struct BarrierSolverSummary {
   double relative_gap = 0.0;      ///< on the scaled problem
   double primal_residual = 0.0;   ///< ||sum x_i F_i - F_0 - Z||_F / (1 + ||F_0||_F), scaled
   double dual_residual = 0.0;     ///< ||c - A(Y)|| / (1 + ||c||), scaled
+  /// Interior-point iterations, summed over every solve (relaxations and a fallback).
   int iterations = 0;
   int num_vars = 0;
   int num_blocks = 0;
   bool sparse_schur = false;  ///< CHOLMOD was used
   int num_threads = 1;
+  /// Block generation: relaxations solved (0: not used, the whole problem was solved).
+  int block_generation_rounds = 0;
+  /// Blocks in the problem that gave the answer (num_blocks unless block generation ended
+  /// with a relaxation).
+  int active_blocks = 0;
+  /// Block generation ran but ended by solving the whole problem (round limit, relaxation
+  /// too large, or a relaxation that failed while satisfying every left-out block).
+  bool block_generation_fallback = false;
   // Time per phase, seconds.
   double setup_s = 0.0;
   double schur_s = 0.0;        ///< Schur complement assembly (and block factorisations)
   double factor_s = 0.0;       ///< Schur complement factorisation and solves
   double line_search_s = 0.0;  ///< directions, step lengths, updates
+  double check_s = 0.0;        ///< block generation: evaluating the left-out blocks at x
   double total_s = 0.0;
 
   std::string BriefReport() const;
