@@ -5,9 +5,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <system_error>
 #include <vector>
@@ -56,6 +58,15 @@ std::string Shown(std::string_view tok) {
   if (tok.size() > 40) s += "...";
   return s;
 }
+
+struct RawEntry {
+  int block = 0;
+  int var = 0;
+  int row = 0;  // 0-based, row <= col
+  int col = 0;
+  double value = 0.0;
+  int line = 0;
+};
 
 class Parser {
  public:
@@ -152,6 +163,42 @@ class Parser {
     return v;
   }
 
+  /// The fast path for one entry line: true when the line is blank (e->block = -1) or a
+  /// well-formed entry whose indices are all in range (*e filled but for the line); false
+  /// when the general path must read it (it then reads it the same, or fails).
+  static bool FastEntry(std::string_view line, long long m, const SdpProblem& prob, RawEntry* e) {
+    const char* p = line.data();
+    const char* end = p + line.size();
+    auto blank = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\r'; };
+    while (p < end && blank(*p)) ++p;
+    if (p == end) {
+      e->block = -1;
+      return true;
+    }
+    long long v[4];
+    for (long long& x : v) {
+      auto [q, ec] = std::from_chars(p, end, x);
+      if (ec != std::errc() || q == end || !blank(*q)) return false;
+      p = q;
+      while (p < end && blank(*p)) ++p;
+    }
+    double val = 0.0;
+    auto [q, ec] = std::from_chars(p, end, val);
+    if (ec != std::errc() || q == p) return false;
+    p = q;
+    while (p < end && blank(*p)) ++p;
+    if (p != end || !std::isfinite(val)) return false;
+    if (v[0] < 0 || v[0] > m || v[1] < 1 || v[1] > static_cast<long long>(prob.blocks.size())) return false;
+    const SdpBlock& b = prob.blocks[static_cast<size_t>(v[1] - 1)];
+    if (v[2] < 1 || v[2] > b.size || v[3] < 1 || v[3] > b.size || (b.diagonal && v[2] != v[3])) return false;
+    e->block = static_cast<int>(v[1] - 1);
+    e->var = static_cast<int>(v[0]);
+    e->row = static_cast<int>(std::min(v[2], v[3]) - 1);
+    e->col = static_cast<int>(std::max(v[2], v[3]) - 1);
+    e->value = val;
+    return true;
+  }
+
   std::string_view text_;
   std::string name_;
   size_t pos_ = 0;
@@ -164,14 +211,6 @@ class Parser {
   int last_col_ = 1;
 };
 
-struct RawEntry {
-  int block = 0;
-  int var = 0;
-  int row = 0;  // 0-based, row <= col
-  int col = 0;
-  double value = 0.0;
-  int line = 0;
-};
 
 SdpProblem Parser::Parse() {
   SdpProblem prob;
@@ -226,10 +265,23 @@ SdpProblem Parser::Parse() {
                                 " entries of the cost vector c");
   }
 
-  // Entries.
+  // Entries. Each line is read by a fast path (std::from_chars over the buffer, no tokens);
+  // a line it does not take as it stands (a '+' sign, a Fortran 'D' exponent, a separator
+  // other than a blank or tab, anything malformed) goes to the general path below, which
+  // reads it or names what is wrong, line and column.
   std::vector<RawEntry> raw;
+  raw.reserve(static_cast<size_t>(std::count(text_.begin() + static_cast<std::ptrdiff_t>(std::min(pos_, text_.size())),
+                                             text_.end(), '\n')) + 1);
   std::vector<Token> toks;
   while (NextLine()) {
+    RawEntry e;
+    if (FastEntry(line_, m, prob, &e)) {
+      if (e.block >= 0) {
+        e.line = line_no_;
+        raw.push_back(e);
+      }
+      continue;
+    }
     Tokenize(line_, line_no_, &toks);
     if (toks.empty()) continue;
     if (toks.size() != 5) {
@@ -260,7 +312,6 @@ SdpProblem Parser::Parse() {
                         std::to_string(blk));
     }
     double v = ParseReal(toks[4], "value");
-    RawEntry e;
     e.block = static_cast<int>(blk - 1);
     e.var = static_cast<int>(var);
     e.row = static_cast<int>(std::min(i, j) - 1);
@@ -270,29 +321,34 @@ SdpProblem Parser::Parse() {
     raw.push_back(e);
   }
 
-  // Group by block (counting sort, stable), then sort each block's entries by (var, row, col);
-  // the line number breaks ties so that a duplicate is reported at its second occurrence.
+  // Group by block (a stable counting sort of indices), then order each block's entries by
+  // (var, row, col), the line number breaking ties so that a duplicate is reported at its
+  // second occurrence. Files written by matrix number (SDPA's and fzlmi's writers) are in
+  // that order already within a block, and then nothing is sorted.
+  std::vector<std::uint32_t> order(raw.size());
+  std::vector<size_t> start(prob.blocks.size() + 1, 0);
   {
-    std::vector<size_t> start(prob.blocks.size() + 1, 0);
     for (const RawEntry& e : raw) ++start[static_cast<size_t>(e.block) + 1];
     for (size_t b = 0; b < prob.blocks.size(); ++b) start[b + 1] += start[b];
-    std::vector<RawEntry> sorted(raw.size());
     std::vector<size_t> fill(start.begin(), start.end() - 1);
-    for (const RawEntry& e : raw) sorted[fill[static_cast<size_t>(e.block)]++] = e;
-    raw.swap(sorted);
+    for (size_t q = 0; q < raw.size(); ++q) order[fill[static_cast<size_t>(raw[q].block)]++] = static_cast<std::uint32_t>(q);
+    auto less = [&](std::uint32_t x, std::uint32_t y) {
+      const RawEntry& a = raw[x];
+      const RawEntry& c = raw[y];
+      if (a.var != c.var) return a.var < c.var;
+      if (a.row != c.row) return a.row < c.row;
+      if (a.col != c.col) return a.col < c.col;
+      return a.line < c.line;
+    };
     for (size_t b = 0; b < prob.blocks.size(); ++b) {
-      std::sort(raw.begin() + static_cast<std::ptrdiff_t>(start[b]), raw.begin() + static_cast<std::ptrdiff_t>(start[b + 1]),
-                [](const RawEntry& a, const RawEntry& c) {
-                  if (a.var != c.var) return a.var < c.var;
-                  if (a.row != c.row) return a.row < c.row;
-                  if (a.col != c.col) return a.col < c.col;
-                  return a.line < c.line;
-                });
+      auto first = order.begin() + static_cast<std::ptrdiff_t>(start[b]);
+      auto last = order.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+      if (!std::is_sorted(first, last, less)) std::sort(first, last, less);
     }
   }
-  for (size_t k = 1; k < raw.size(); ++k) {
-    const RawEntry& a = raw[k - 1];
-    const RawEntry& e = raw[k];
+  for (size_t k = 1; k < order.size(); ++k) {
+    const RawEntry& a = raw[order[k - 1]];
+    const RawEntry& e = raw[order[k]];
     if (a.block == e.block && a.var == e.var && a.row == e.row && a.col == e.col) {
       Fail(e.line, 1,
            "duplicate entry: matrix " + std::to_string(e.var) + ", block " + std::to_string(e.block + 1) + ", (" +
@@ -301,27 +357,35 @@ SdpProblem Parser::Parse() {
     }
   }
   size_t k = 0;
-  while (k < raw.size()) {
+  auto at = [&](size_t q) -> const RawEntry& { return raw[order[q]]; };
+  while (k < order.size()) {
     size_t end = k;
-    while (end < raw.size() && raw[end].block == raw[k].block && raw[end].var == raw[k].var) ++end;
-    SdpBlock& b = prob.blocks[static_cast<size_t>(raw[k].block)];
+    while (end < order.size() && at(end).block == at(k).block && at(end).var == at(k).var) ++end;
+    SdpBlock& b = prob.blocks[static_cast<size_t>(at(k).block)];
+    if (b.coefficients.empty()) {
+      // Distinct matrix numbers in this block: the coefficients it will hold.
+      size_t distinct = 0;
+      const size_t bb = static_cast<size_t>(at(k).block);
+      for (size_t q = start[bb]; q < start[bb + 1]; ++q) distinct += (q == start[bb] || at(q).var != at(q - 1).var) ? 1 : 0;
+      b.coefficients.reserve(distinct);
+    }
     BlockCoefficient coef;
-    coef.var = raw[k].var;
+    coef.var = at(k).var;
     size_t nnz = 0;
-    for (size_t q = k; q < end; ++q) nnz += raw[q].value != 0.0 ? 1 : 0;
+    for (size_t q = k; q < end; ++q) nnz += at(q).value != 0.0 ? 1 : 0;
     if (nnz > 0) {
       const double upper = 0.5 * static_cast<double>(b.size) * (b.size + 1);
       const bool dense = !b.diagonal && (b.size == 1 || 4.0 * static_cast<double>(nnz) >= upper);
       if (dense) {
         coef.dense = Eigen::MatrixXd::Zero(b.size, b.size);
         for (size_t q = k; q < end; ++q) {
-          coef.dense(raw[q].row, raw[q].col) = raw[q].value;
-          coef.dense(raw[q].col, raw[q].row) = raw[q].value;
+          coef.dense(at(q).row, at(q).col) = at(q).value;
+          coef.dense(at(q).col, at(q).row) = at(q).value;
         }
       } else {
         coef.entries.reserve(nnz);
         for (size_t q = k; q < end; ++q) {
-          if (raw[q].value != 0.0) coef.entries.push_back({raw[q].row, raw[q].col, raw[q].value});
+          if (at(q).value != 0.0) coef.entries.push_back({at(q).row, at(q).col, at(q).value});
         }
       }
       b.coefficients.push_back(std::move(coef));
@@ -364,6 +428,21 @@ SdpProblem ReadSdpaFile(const std::filesystem::path& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open");
+  // One read into an uninitialised buffer of the file's size (no stream-to-string copies,
+  // no zero-filling of tens of megabytes).
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size < (std::uintmax_t(1) << 40)) {
+    std::unique_ptr<char[]> buf(new char[static_cast<size_t>(size) + 1]);
+    in.read(buf.get(), static_cast<std::streamsize>(size));
+    if (in.bad()) throw InputError(path.string() + ": cannot read");
+    const size_t got = static_cast<size_t>(in.gcount());
+    if (got == size && in.peek() == std::char_traits<char>::eof() && !in.bad()) {
+      return ParseSdpa(std::string_view(buf.get(), got), path.string());
+    }
+    in.clear();
+    in.seekg(0);
+  }
+  // The size was not known or the file changed under us: read it as a stream.
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path.string() + ": cannot read");

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/lmi/random_sdp.hpp"
@@ -135,6 +136,58 @@ TEST(SdpaIo, RoundTripIsExact) {
     ExpectSameProblem(p, q);
     EXPECT_EQ(FormatSdpa(q, "random\ntitle"), text);
   }
+}
+
+TEST(SdpaIo, FastAndGeneralEntryPathsReadTheSame) {
+  // The reader takes plain entry lines ("1 2 3 4 -0.5") by a fast path and every other form
+  // by the general one: rewriting every other entry line of a written file into forms only
+  // the general path reads (a '+' sign, a Fortran exponent, braces and commas, CR LF, form
+  // feeds) must give the same problem, bit for bit.
+  RandomSdpOptions o;
+  o.num_vars = 6;
+  o.num_blocks = 40;
+  o.max_block_size = 7;
+  o.diagonal_fraction = 0.3;
+  o.seed = 7;
+  o.scale = 1.0 / 3.0;
+  const SdpProblem p = GenerateRandomSdp(o).problem;
+  const std::string text = FormatSdpa(p, "fast and general");
+  std::istringstream in(text);
+  std::string line, mixed;
+  int entry = 0;
+  bool header = true;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<std::string> w;
+    for (std::string t; ls >> t;) w.push_back(t);
+    if (header && w.size() == 5 && line[0] != '"' && line.find('=') == std::string::npos &&
+        (w[0] == "0" || w[0] == "1")) {
+      header = false;  // the first entry line (matno 0 or 1)
+    }
+    if (!header && w.size() == 5) {
+      std::string v = w[4];
+      switch (entry++ % 6) {
+        case 0: line = "+" + w[0] + " " + w[1] + " " + w[2] + " " + w[3] + " +" + v; break;
+        case 1: {
+          const size_t e = v.find('e');
+          if (e != std::string::npos) v[e] = 'D';
+          line = w[0] + "\t" + w[1] + " " + w[2] + " " + w[3] + " " + v;
+          break;
+        }
+        case 2: line = "{" + w[0] + ", " + w[1] + ", " + w[2] + ", " + w[3] + ", " + v + "}"; break;
+        case 3: line = w[0] + " " + w[1] + " " + w[2] + " " + w[3] + " " + v + "\r"; break;
+        case 4: line = "\f" + line; break;
+        default: break;  // as written: the fast path
+      }
+    }
+    mixed += line + "\n";
+  }
+  ASSERT_GT(entry, 100);
+  const SdpProblem a = ParseSdpa(text, "plain");
+  const SdpProblem b = ParseSdpa(mixed, "mixed");
+  ExpectSameProblem(a, b);
+  EXPECT_EQ(FormatSdpa(a, "t"), FormatSdpa(b, "t"));
+  ExpectSameProblem(p, a);
 }
 
 TEST(SdpaIo, ReadsEverySdplibProblemAndRoundTrips) {
