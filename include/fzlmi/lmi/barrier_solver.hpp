@@ -60,8 +60,11 @@ struct BarrierSolverOptions {
   /// Relative duality gap |p - d| / (1 + |p| + |d|) asked for, on the internally scaled
   /// problem (scale invariant). 1e-8 gives t* to ~1e-8 absolute on the SPEC families.
   double gap_tolerance = 1e-8;
-  /// Relative primal and dual residuals asked for (scaled problem).
-  double feasibility_tolerance = 1e-9;
+  /// Relative primal and dual residuals asked for (scaled problem). CSDP's default too; with
+  /// 1e-9 the dual residual of the many-variable SPEC sizes (sf-h6: 79 variables) grows from
+  /// 1e-11 to 4e-8 in the last steps, as mu falls below 1e-12, and the run stalls at a gap
+  /// that already meets gap_tolerance (docs/lmi-solver.md).
+  double feasibility_tolerance = 1e-8;
   /// Margin mode: |t*| within this is "marginal" (SPEC asks t* to 1e-7 absolute).
   double margin_tolerance = 1e-7;
   /// Relative residual of a normalised infeasibility certificate (Farkas Y or ray).
