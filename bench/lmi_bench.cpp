@@ -2,7 +2,10 @@
 // (../shared/bench/SPEC.md), of building a 30,000-block problem with the modelling API,
 // of the dense and CHOLMOD Schur paths, and of one versus two threads.
 //
-//   build-lmi/bench/bench_lmi --benchmark_filter=Spec
+//   build/bench/bench_lmi --benchmark_filter=Spec
+//
+// Spec/* solve with the defaults (block generation on: counters rounds, active_blocks,
+// check_s); SpecWhole/* solve the whole problem at once, for comparison.
 //
 // Every solve's status, t*, iterations and phase times are reported as counters; a
 // solve that is not optimal/marginal is reported as an error so that no timing of a
@@ -68,15 +71,19 @@ void Report(benchmark::State& state, const lmi::BarrierSolverResult& r) {
   state.counters["schur_s"] = s.schur_s;
   state.counters["factor_s"] = s.factor_s;
   state.counters["steps_s"] = s.line_search_s;
+  state.counters["check_s"] = s.check_s;
+  state.counters["rounds"] = s.block_generation_rounds;
+  state.counters["active_blocks"] = s.active_blocks;
   if (s.status != lmi::SolverStatus::kOptimal && s.status != lmi::SolverStatus::kMarginal) {
     state.SkipWithError((std::string("status ") + lmi::ToString(s.status) + ": " + s.message).c_str());
   }
 }
 
-void BM_Spec(benchmark::State& state, const SpecSize* size, int threads) {
+void BM_Spec(benchmark::State& state, const SpecSize* size, int threads, bool block_generation) {
   const lmi::SdpProblem& p = Problem(*size);
   lmi::BarrierSolverOptions o;
   o.num_threads = threads;
+  o.block_generation = block_generation;
   const lmi::BarrierSolver solver(o);
   lmi::BarrierSolverResult r;
   for (auto _ : state) {
@@ -134,7 +141,7 @@ void BM_SchurPath(benchmark::State& state) {
 
 int RegisterAll() {
   for (const SpecSize& s : kSizes) {
-    benchmark::RegisterBenchmark((std::string("Spec/") + s.name).c_str(), BM_Spec, &s, 1)
+    benchmark::RegisterBenchmark((std::string("Spec/") + s.name).c_str(), BM_Spec, &s, 1, true)
         ->Unit(benchmark::kMillisecond)
         ->MinTime(0.5)
         ->UseRealTime();
@@ -142,7 +149,17 @@ int RegisterAll() {
   for (const char* name : {"sf-L", "obd-L", "obd-h6"}) {
     for (const SpecSize& s : kSizes) {
       if (std::string(s.name) != name) continue;
-      benchmark::RegisterBenchmark((std::string("Threads2/") + s.name).c_str(), BM_Spec, &s, 2)
+      benchmark::RegisterBenchmark((std::string("Threads2/") + s.name).c_str(), BM_Spec, &s, 2, true)
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.5)
+          ->UseRealTime();
+    }
+  }
+  // The whole problem at once (block generation off): what block generation saves.
+  for (const char* name : {"sf-M", "sf-L", "sf-XL", "obd-L", "sf-h4"}) {
+    for (const SpecSize& s : kSizes) {
+      if (std::string(s.name) != name) continue;
+      benchmark::RegisterBenchmark((std::string("SpecWhole/") + s.name).c_str(), BM_Spec, &s, 1, false)
           ->Unit(benchmark::kMillisecond)
           ->MinTime(0.5)
           ->UseRealTime();
