@@ -205,6 +205,7 @@ int RunSolve(const SolveArgs& a) {
       break;
     case lmi::SolverStatus::kIterationLimit:
     case lmi::SolverStatus::kNumericalFailure:
+    case lmi::SolverStatus::kOptimalInaccurate:  // not solved to the asked accuracy
       code = kExitNumerical;
       break;
   }

@@ -189,8 +189,8 @@ lmi::BarrierSolver::Result SolveFit(const FitProblem& f, const ApproximationFitO
                          "): the projection set of theta_g is empty (|Theta_g| <= g_M with every element >= g_m)");
   // A fit that stopped short is still a valid theta: eps0 is re-measured from it below, so
   // only a failure without a usable x is an error.
-  if (st != lmi::SolverStatus::kOptimal && st != lmi::SolverStatus::kIterationLimit &&
-      st != lmi::SolverStatus::kNumericalFailure)
+  if (st != lmi::SolverStatus::kOptimal && st != lmi::SolverStatus::kOptimalInaccurate &&
+      st != lmi::SolverStatus::kIterationLimit && st != lmi::SolverStatus::kNumericalFailure)
     throw NumericalError(std::string("approximation fit (") + what + "): the LMI core ended " + lmi::ToString(st));
   if (r.x.size() != f.sdp.num_vars || !r.x.allFinite())
     throw NumericalError(std::string("approximation fit (") + what + "): the LMI core returned no solution");

@@ -22,6 +22,7 @@ const char* ToString(SolverStatus s) {
     case SolverStatus::kUnbounded: return "unbounded";
     case SolverStatus::kIterationLimit: return "iteration_limit";
     case SolverStatus::kNumericalFailure: return "numerical_failure";
+    case SolverStatus::kOptimalInaccurate: return "optimal_inaccurate";
   }
   return "?";
 }
@@ -45,6 +46,10 @@ bool BarrierSolverOptions::IsValid(std::string* error) const {
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!pos(gap_tolerance) || gap_tolerance >= 1.0) return fail("gap_tolerance must be in (0, 1)");
   if (!pos(feasibility_tolerance) || feasibility_tolerance >= 1.0) return fail("feasibility_tolerance must be in (0, 1)");
+  if (!pos(inaccurate_gap_tolerance) || inaccurate_gap_tolerance >= 1.0)
+    return fail("inaccurate_gap_tolerance must be in (0, 1)");
+  if (!pos(inaccurate_feasibility_tolerance) || inaccurate_feasibility_tolerance >= 1.0)
+    return fail("inaccurate_feasibility_tolerance must be in (0, 1)");
   if (!std::isfinite(margin_tolerance) || margin_tolerance < 0.0) return fail("margin_tolerance must be >= 0");
   if (!pos(infeasibility_tolerance) || infeasibility_tolerance >= 1.0) {
     return fail("infeasibility_tolerance must be in (0, 1)");

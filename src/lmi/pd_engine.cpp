@@ -515,6 +515,16 @@ PdOutcome PdEngine::RunPrimalDual() {
     out.iterations = iterations;
     out.status = status;
     out.message = message;
+    // A stall or breakdown whose best iterate is within the reduced tolerances is an answer
+    // to that accuracy (the same tests as convergence, with the looser tolerances).
+    const double gap_tol = std::max(opt.inaccurate_gap_tolerance, opt.gap_tolerance);
+    const double feas_tol = std::max(opt.inaccurate_feasibility_tolerance, opt.feasibility_tolerance);
+    if (status == SolverStatus::kNumericalFailure && out.relgap <= gap_tol && pres_ <= feas_tol && dres_ <= feas_tol &&
+        zy_ / (1.0 + std::abs(pobj_) + std::abs(dobj_)) <= 10 * gap_tol) {
+      out.status = SolverStatus::kOptimalInaccurate;
+      out.message += "; the best iterate meets the reduced tolerances (inaccurate_gap_tolerance, "
+                     "inaccurate_feasibility_tolerance)";
+    }
     return out;
   };
   for (int it = 0;; ++it) {

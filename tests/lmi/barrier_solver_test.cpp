@@ -264,6 +264,30 @@ TEST(BarrierSolver, IterationLimitIsAStatus) {
   EXPECT_NE(res.summary.FullReport().find("iteration_limit"), std::string::npos);
 }
 
+// Tolerances no floating-point iterate can meet: the solve stalls; its best iterate is an
+// answer to the reduced tolerances (optimal_inaccurate) or, without room between the two
+// sets of tolerances, an honest numerical failure. Either way the margin is the optimum's.
+TEST(BarrierSolver, StallWithinTheReducedTolerancesIsOptimalInaccurate) {
+  auto sp = testing::BuildSf(2, testing::PaperGrid(5, 2, 2, 0.3));
+  const SdpProblem p = sp.problem.Compile();
+  const double t_opt = BarrierSolver().Solve(p, SolveMode::kMaximiseMargin).summary.margin;
+  BarrierSolverOptions o;
+  o.gap_tolerance = 1e-17;
+  o.feasibility_tolerance = 1e-17;
+  const auto res = BarrierSolver(o).Solve(p, SolveMode::kMaximiseMargin);
+  EXPECT_EQ(res.summary.status, SolverStatus::kOptimalInaccurate) << res.summary.FullReport();
+  EXPECT_NE(res.summary.BriefReport().find("optimal_inaccurate"), std::string::npos);
+  EXPECT_LE(res.summary.relative_gap, o.inaccurate_gap_tolerance);
+  EXPECT_NEAR(res.summary.margin, t_opt, 1e-7);
+  o.inaccurate_gap_tolerance = o.gap_tolerance;
+  o.inaccurate_feasibility_tolerance = o.feasibility_tolerance;
+  EXPECT_EQ(BarrierSolver(o).Solve(p, SolveMode::kMaximiseMargin).summary.status, SolverStatus::kNumericalFailure);
+  std::string why;
+  o.inaccurate_gap_tolerance = -1e-6;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("inaccurate_gap_tolerance"), std::string::npos);
+}
+
 TEST(BarrierSolver, ResultsAreBitwiseTheSameForAnyThreadCount) {
   auto sp = testing::BuildSf(2, testing::PaperGrid(9, 3, 3, 0.3));
   const SdpProblem p = sp.problem.Compile();

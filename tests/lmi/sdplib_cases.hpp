@@ -9,12 +9,12 @@
 //   published digit (SDPLIB's values are rounded or truncated to those digits).
 // - kOptimum, ill posed (the hinf problems whose optimum is not attained or whose
 //   feasible set has no interior; CSDP ends them with "partial success"): either "optimal"
-//   with the published digits, or an honest non-optimal status (numerical_failure,
-//   iteration_limit: exit 3). "optimal" with a wrong value is a failure.
+//   with the published digits, or an honest non-optimal status (optimal_inaccurate,
+//   numerical_failure, iteration_limit: exit 3). "optimal" with a wrong value is a failure.
 // - kOptimum, known shortfall of the current solver (well posed, but the solver stalls short
 //   of its tolerance; CSDP ends most of these with "partial success" too): the objective must
 //   still reach the published digits and the status must be "optimal" or an honest
-//   numerical_failure / iteration_limit; a non-optimal end is printed as "[ shortfall ]" so it
+//   optimal_inaccurate / numerical_failure / iteration_limit; a non-optimal end is printed as "[ shortfall ]" so it
 //   stays visible. These are open work for the solver, not accepted answers.
 // - kPrimalInfeasible: status "infeasible" (exit 1) with a Farkas certificate that the
 //   verification (which does not trust the solver) reports as certified.
@@ -66,14 +66,16 @@ inline void CheckSdplibCase(const SdplibCase& c) {
       const double pub = std::stod(c.published);
       const double unit = LastDigitUnit(c.published);
       if (c.ill_posed && status != "optimal") {
-        EXPECT_TRUE(status == "numerical_failure" || status == "iteration_limit") << status;
+        EXPECT_TRUE(status == "numerical_failure" || status == "iteration_limit" || status == "optimal_inaccurate")
+            << status;
         EXPECT_EQ(r.status, 3);
         break;
       }
       if (c.shortfall && status != "optimal") {
         std::cout << "[ shortfall ] " << c.name << ": " << status << " (" << j["message"] << "), relative gap "
                   << j["relative_gap"] << "\n";
-        EXPECT_TRUE(status == "numerical_failure" || status == "iteration_limit") << status;
+        EXPECT_TRUE(status == "numerical_failure" || status == "iteration_limit" || status == "optimal_inaccurate")
+            << status;
         EXPECT_EQ(r.status, 3);
         ASSERT_TRUE(j["objective"].is_number());
         EXPECT_LE(std::fabs(j["objective"].get<double>() - pub), unit * (1.0 + 1e-9))

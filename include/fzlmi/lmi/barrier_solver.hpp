@@ -49,6 +49,11 @@ enum class SolverStatus {
   kUnbounded,         ///< dual infeasible: x is a primal ray (c^T x = -1, sum x_i F_i >= 0)
   kIterationLimit,    ///< max_iterations reached first
   kNumericalFailure,  ///< the iteration stalled or a factorisation broke down
+  /// The iteration stalled or a factorisation broke down, but the best iterate meets the
+  /// reduced tolerances (inaccurate_gap_tolerance, inaccurate_feasibility_tolerance): an
+  /// answer to about six digits, not optimal at the asked accuracy (OSQP's "solved
+  /// inaccurate", CSDP's "partial success").
+  kOptimalInaccurate,
 };
 
 const char* ToString(SolverStatus s);
@@ -67,6 +72,12 @@ struct BarrierSolverOptions {
   double feasibility_tolerance = 1e-8;
   /// Margin mode: |t*| within this is "marginal" (SPEC asks t* to 1e-7 absolute).
   double margin_tolerance = 1e-7;
+  /// When the iteration ends short of gap_tolerance / feasibility_tolerance (a stall or a
+  /// failed factorisation), the best iterate is reported as kOptimalInaccurate if its
+  /// relative gap, complementarity (within 10x) and relative residuals are within these
+  /// (each taken as at least its strict counterpart); otherwise kNumericalFailure.
+  double inaccurate_gap_tolerance = 1e-6;
+  double inaccurate_feasibility_tolerance = 1e-6;
   /// Relative residual of a normalised infeasibility certificate (Farkas Y or ray).
   double infeasibility_tolerance = 1e-8;
   /// Fraction of the distance to the boundary taken by a step, in (0, 1).
