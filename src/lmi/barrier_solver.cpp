@@ -221,6 +221,29 @@ void FillCommon(const internal::SdpLayout& L, const internal::PdEngine& e, Barri
   s->num_threads = e.threads();
 }
 
+// A variable on no block with a cost is a ray by itself: fills *res (kUnbounded) and
+// returns true when there is one.
+bool UnusedVariableRay(const SdpProblem& problem, const internal::SdpLayout& L, Clock::time_point t_start,
+                       BarrierSolverResult* res) {
+  for (int i : L.unused_vars) {
+    if (problem.c[i] == 0.0) continue;
+    BarrierSolverSummary& s = res->summary;
+    res->x = Eigen::VectorXd::Zero(problem.num_vars);
+    res->x[i] = -1.0 / problem.c[i];
+    res->slack = Evaluate(problem, res->x, 0.0);
+    res->dual = Unpack(L, std::vector<double>(L.total_mat, 0.0), 1.0);
+    s.status = SolverStatus::kUnbounded;
+    s.message = "variable " + std::to_string(i + 1) + " has a cost but appears on no block";
+    s.num_vars = L.m;
+    s.num_blocks = int(L.blocks.size());
+    s.primal_objective = -std::numeric_limits<double>::infinity();
+    s.objective = s.primal_objective;
+    s.total_s = Since(t_start);
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 namespace internal {
@@ -239,22 +262,7 @@ BarrierSolverResult SolveWhole(const SdpProblem& problem, SolveMode mode, const 
 
   // A variable on no block with a cost is a ray by itself.
   if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin || mode == SolveMode::kMaxDet) {
-    for (int i : L.unused_vars) {
-      if (problem.c[i] != 0.0) {
-        res.x = Eigen::VectorXd::Zero(problem.num_vars);
-        res.x[i] = -1.0 / problem.c[i];
-        res.slack = Evaluate(problem, res.x, 0.0);
-        res.dual = Unpack(L, std::vector<double>(L.total_mat, 0.0), 1.0);
-        s.status = SolverStatus::kUnbounded;
-        s.message = "variable " + std::to_string(i + 1) + " has a cost but appears on no block";
-        s.num_vars = L.m;
-        s.num_blocks = int(L.blocks.size());
-        s.primal_objective = -std::numeric_limits<double>::infinity();
-        s.objective = s.primal_objective;
-        s.total_s = Since(t_start);
-        return res;
-      }
-    }
+    if (UnusedVariableRay(problem, L, t_start, &res)) return res;
   }
 
   t0 = Clock::now();
@@ -345,22 +353,7 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
 
   // A variable on no block with a cost is a ray by itself.
   if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin || mode == SolveMode::kMaxDet) {
-    for (int i : L.unused_vars) {
-      if (problem.c[i] != 0.0) {
-        res.x = Eigen::VectorXd::Zero(problem.num_vars);
-        res.x[i] = -1.0 / problem.c[i];
-        res.slack = Evaluate(problem, res.x, 0.0);
-        res.dual = Unpack(L, std::vector<double>(L.total_mat, 0.0), 1.0);
-        s.status = SolverStatus::kUnbounded;
-        s.message = "variable " + std::to_string(i + 1) + " has a cost but appears on no block";
-        s.num_vars = L.m;
-        s.num_blocks = int(L.blocks.size());
-        s.primal_objective = -std::numeric_limits<double>::infinity();
-        s.objective = s.primal_objective;
-        s.total_s = Since(t_start);
-        return res;
-      }
-    }
+    if (UnusedVariableRay(problem, L, t_start, &res)) return res;
   }
 
   // ---- analytic centre and MAXDET: phase I, then a barrier method ----

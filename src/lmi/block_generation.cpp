@@ -227,6 +227,15 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
     acc.factor_s += s.factor_s;
     acc.line_search_s += s.line_search_s;
   };
+  // The whole run's counters and times, over every relaxation solved.
+  auto report_totals = [&](BarrierSolverSummary* s) {
+    s->iterations = acc.iterations;
+    s->setup_s = acc.setup_s;
+    s->schur_s = acc.schur_s;
+    s->factor_s = acc.factor_s;
+    s->line_search_s = acc.line_search_s;
+    s->check_s = check_s;
+  };
   std::vector<int> active, left_out;
   std::string why_whole;
   int rounds_done = 0;
@@ -278,12 +287,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
       s.active_blocks = static_cast<int>(active.size());
       s.block_generation_rounds = round;
       s.block_generation_fallback = false;
-      s.iterations = acc.iterations;
-      s.setup_s = acc.setup_s;
-      s.schur_s = acc.schur_s;
-      s.factor_s = acc.factor_s;
-      s.line_search_s = acc.line_search_s;
-      s.check_s = check_s;
+      report_totals(&s);
       s.message += " [block generation: " + std::to_string(active.size()) + " of " + std::to_string(N) +
                    " blocks, " + std::to_string(round) + " rounds; every left-out block satisfied]";
       s.total_s = Since(t_start);
@@ -308,12 +312,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
   accumulate(s);
   s.block_generation_rounds = rounds_done;
   s.block_generation_fallback = true;
-  s.iterations = acc.iterations;
-  s.setup_s = acc.setup_s;
-  s.schur_s = acc.schur_s;
-  s.factor_s = acc.factor_s;
-  s.line_search_s = acc.line_search_s;
-  s.check_s = check_s;
+  report_totals(&s);
   s.message += " [block generation stopped (" + why_whole + "): the whole problem was solved]";
   s.total_s = Since(t_start);
   return true;
