@@ -424,7 +424,10 @@ SdpProblem ParseSdpa(std::string_view text, const std::string& name) {
 SdpProblem ReadSdpaFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path.string() + ": no such file (an SDPA sparse .dat-s file was expected)");
+    const bool exists = std::filesystem::exists(path, ec);
+    const bool dir = exists && std::filesystem::is_directory(path, ec);
+    throw InputError(path.string() + (dir ? ": is a directory" : exists ? ": not a regular file" : ": no such file") +
+                     " (an SDPA sparse .dat-s file was expected)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open");

@@ -217,6 +217,22 @@ TEST(SdpaIo, Control1Structure) {
   EXPECT_EQ(p.c(20), -1.0);
 }
 
+TEST(SdpaIo, MissingFileOrDirectoryIsNamed) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  try {
+    ReadSdpaFile(dir);
+    FAIL() << "a directory was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(": is a directory"));
+  }
+  try {
+    ReadSdpaFile(dir / "fzlmi_no_such_problem.dat-s");
+    FAIL() << "a missing file was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("fzlmi_no_such_problem.dat-s: no such file"));
+  }
+}
+
 struct BadCase {
   const char* text;
   const char* where;
@@ -308,10 +324,6 @@ TEST(SdpaIo, MutatedFilesAreErrorsOrValidProblemsNeverCrashes) {
     }
   }
   EXPECT_GT(errors, 1000);  // most mutations are caught
-}
-
-TEST(SdpaIo, MissingFileIsInputError) {
-  EXPECT_THROW(ReadSdpaFile("/nonexistent/x.dat-s"), InputError);
 }
 
 TEST(SdpaIo, WriterRejectsIllFormedProblems) {
