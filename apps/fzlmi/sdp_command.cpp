@@ -39,6 +39,7 @@ struct SolveArgs {
   double margin_tol = lmi::BarrierSolverOptions().margin_tolerance;
   int threads = 1;
   std::string schur = "auto";
+  std::string coefficients = "auto";
   double min_radius = lmi::VerificationOptions().min_infeasibility_radius;
   bool verbose = false;
   bool no_block_generation = false;
@@ -110,6 +111,15 @@ int RunSolve(const SolveArgs& a) {
     opt.schur = lmi::SchurMethod::kSparse;
   } else {
     throw InputError("flag --schur: '" + a.schur + "': expected auto, dense or sparse");
+  }
+  if (a.coefficients == "auto") {
+    opt.coefficient_storage = lmi::CoefficientStorage::kAuto;
+  } else if (a.coefficients == "dense") {
+    opt.coefficient_storage = lmi::CoefficientStorage::kDense;
+  } else if (a.coefficients == "sparse") {
+    opt.coefficient_storage = lmi::CoefficientStorage::kSparse;
+  } else {
+    throw InputError("flag --coefficients: '" + a.coefficients + "': expected auto, dense or sparse");
   }
   std::string why;
   if (!opt.IsValid(&why)) throw InputError("solver options: " + why);
@@ -229,6 +239,7 @@ int RunSolve(const SolveArgs& a) {
               {"num_vars", problem.num_vars},
               {"num_blocks", static_cast<int>(problem.blocks.size())},
               {"sparse_schur", s.sparse_schur},
+              {"sparse_coefficient_blocks", s.sparse_coefficient_blocks},
               {"block_generation_rounds", s.block_generation_rounds},
               {"active_blocks", s.active_blocks},
               {"block_generation_fallback", s.block_generation_fallback},
@@ -312,6 +323,9 @@ std::function<int()> SetupSdp(CLI::App& parent) {
   solve->add_option("--margin-tol", sa->margin_tol, "Margin mode: |t*| within this is marginal")->capture_default_str();
   solve->add_option("--threads", sa->threads, "Threads for the block loops (0: all cores)")->capture_default_str();
   solve->add_option("--schur", sa->schur, "Newton system factorisation: auto, dense or sparse")->capture_default_str();
+  solve->add_option("--coefficients", sa->coefficients,
+                    "Storage of the F_i per block: auto, dense or sparse (entry lists, sparse Schur formulas)")
+      ->capture_default_str();
   solve->add_option("--min-radius", sa->min_radius,
                     "A Farkas certificate is reported certified only if it excludes every x with ||x||_1 below this")
       ->capture_default_str();

@@ -27,6 +27,15 @@ const char* ToString(SolverStatus s) {
   return "?";
 }
 
+const char* ToString(CoefficientStorage s) {
+  switch (s) {
+    case CoefficientStorage::kAuto: return "auto";
+    case CoefficientStorage::kDense: return "dense";
+    case CoefficientStorage::kSparse: return "sparse";
+  }
+  return "?";
+}
+
 const char* ToString(SolveMode m) {
   switch (m) {
     case SolveMode::kMinimiseObjective: return "minimise";
@@ -141,6 +150,10 @@ std::string BarrierSolverSummary::FullReport() const {
      << "  variables          " << num_vars << "\n"
      << "  blocks             " << num_blocks << "\n"
      << "  Schur system       " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Eigen LLT)") << "\n"
+     << "  coefficients       " << (sparse_coefficient_blocks == 0 ? std::string("dense in every block")
+                                                                  : std::to_string(sparse_coefficient_blocks) +
+                                                                        " block(s) sparse, the rest dense")
+     << "\n"
      << "  threads            " << num_threads << "\n"
      << "  block generation   "
      << (block_generation_rounds == 0 ? std::string("not used")
@@ -218,6 +231,8 @@ void FillCommon(const internal::SdpLayout& L, const internal::PdEngine& e, Barri
   s->num_vars = L.m;
   s->num_blocks = static_cast<int>(L.blocks.size());
   s->sparse_schur = e.sparse();
+  s->sparse_coefficient_blocks = 0;
+  for (const auto& b : L.blocks) s->sparse_coefficient_blocks += b.sparse;
   s->num_threads = e.threads();
 }
 
@@ -257,7 +272,7 @@ BarrierSolverResult SolveWhole(const SdpProblem& problem, SolveMode mode, const 
   s.margin = std::numeric_limits<double>::quiet_NaN();
   s.active_blocks = static_cast<int>(problem.blocks.size());
   auto t0 = Clock::now();
-  const internal::SdpLayout L = internal::BuildLayout(problem, true, scaling);
+  const internal::SdpLayout L = internal::BuildLayout(problem, true, scaling, o.coefficient_storage);
   s.setup_s = Since(t0);
 
   // A variable on no block with a cost is a ray by itself.
@@ -348,7 +363,7 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
     return res;
   }
   auto t0 = Clock::now();
-  const internal::SdpLayout L = internal::BuildLayout(problem);
+  const internal::SdpLayout L = internal::BuildLayout(problem, true, nullptr, o.coefficient_storage);
   s.setup_s = Since(t0);
 
   // A variable on no block with a cost is a ray by itself.
@@ -380,7 +395,7 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
   Options o1 = o;
   o1.gap_tolerance = 1e-6;
   o1.feasibility_tolerance = 1e-8;
-  const internal::SdpLayout L1 = internal::BuildLayout(aug);
+  const internal::SdpLayout L1 = internal::BuildLayout(aug, true, nullptr, o.coefficient_storage);
   internal::PdEngine e1(L1, o1);
   const internal::PdOutcome out1 = e1.RunPrimalDual();
   s.iterations = out1.iterations;

@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 
+#include "sparse_schur.hpp"
+
 namespace fzlmi::lmi::internal {
 
 using MatMap = Eigen::Map<Eigen::MatrixXd>;
@@ -38,14 +40,16 @@ inline bool CholeskyInPlace(double* a, int n) {
 
 /// Per-thread scratch: buffers sized for the largest block, and eigen-solvers per size.
 struct Workspace {
-  std::vector<double> h;  ///< max_size^2 * max_vars (Schur factors H_j)
+  std::vector<double> h;  ///< the largest Stride() * num_vars of a dense block (Schur factors H_j)
   std::vector<double> t1, t2, t3, t4;
   std::vector<double> g;  ///< max_vars^2 (local Gram)
   std::map<int, std::unique_ptr<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>> eig;
+  SparseSchurScratch sparse;  ///< for blocks with sparse coefficients
 
-  void Init(int max_size, int max_vars, const std::vector<int>& sizes) {
+  void Init(int max_size, int max_vars, const std::vector<int>& sizes, std::size_t h_size) {
     const std::size_t b2 = std::size_t(max_size) * max_size;
-    h.assign(b2 * std::max(max_vars, 1), 0.0);
+    h.assign(std::max<std::size_t>(h_size, 1), 0.0);
+    sparse.Init(max_vars, max_size);
     t1.assign(b2, 0.0);
     t2.assign(b2, 0.0);
     t3.assign(b2, 0.0);

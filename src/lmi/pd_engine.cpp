@@ -1,6 +1,7 @@
 #include "pd_engine.hpp"
 
 #include "dense_kernels.hpp"
+#include "sparse_schur.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -38,7 +39,13 @@ Chunks MakeChunks(const SdpLayout& L, std::size_t values_per_partial) {
   double total = 0.0;
   for (int b = 0; b < nb; ++b) {
     const double n = L.blocks[b].size, k = L.blocks[b].num_vars;
-    work[b] = L.blocks[b].diagonal ? n * (k + 1) * (k + 1) : n * n * n * (k + 4) + k * k * n * n;
+    if (L.blocks[b].sparse) {
+      const LayoutBlock& blk = L.blocks[b];
+      const double e = double(L.sp_ptr[blk.coef + blk.num_vars] - L.sp_ptr[blk.coef]);
+      work[b] = 8 * n * n * n + e * (n + k);
+    } else {
+      work[b] = L.blocks[b].diagonal ? n * (k + 1) * (k + 1) : n * n * n * (k + 4) + k * k * n * n;
+    }
     total += work[b];
   }
   Chunks c;
@@ -72,7 +79,12 @@ PdEngine::PdEngine(const SdpLayout& layout, const BarrierSolverOptions& options)
   std::sort(sizes.begin(), sizes.end());
   sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
   ws_.resize(threads_);
-  for (auto& w : ws_) w.Init(L.max_size, L.max_vars, sizes);
+  // H_j of the dense blocks only (a sparse block's Schur part needs no H).
+  std::size_t h_size = 1;
+  for (const LayoutBlock& b : L.blocks) {
+    if (!b.sparse) h_size = std::max(h_size, b.Stride() * std::size_t(b.num_vars));
+  }
+  for (auto& w : ws_) w.Init(L.max_size, L.max_vars, sizes, h_size);
   const int K = chunks_.count();
   schur_partial_.assign(std::size_t(K) * schur_.num_values(), 0.0);
   vec_partial_.assign(std::size_t(K) * std::max(L.m, 1), 0.0);
@@ -95,6 +107,12 @@ void PdEngine::AssembleGram() {
   for (std::size_t b = 0; b < L.blocks.size(); ++b) {
     const LayoutBlock& blk = L.blocks[b];
     const std::size_t st = blk.Stride();
+    if (blk.sparse) {
+      for (int q = 0; q < blk.num_vars; ++q) {
+        for (int p = q; p < blk.num_vars; ++p) val[gram_.Position(L, int(b), p, q)] += SparseCoefDot(L, blk, p, q);
+      }
+      continue;
+    }
     for (int q = 0; q < blk.num_vars; ++q) {
       const double* fq = &L.coef[blk.coef + std::size_t(q) * st];
       for (int p = q; p < blk.num_vars; ++p) {
@@ -119,9 +137,8 @@ void PdEngine::ProjectDualDirection() {
     double* out = &vec_partial_[std::size_t(k) * m];
     for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
       const LayoutBlock& blk = L.blocks[b];
-      const std::size_t st = blk.Stride();
       const int* v = &L.vars[blk.var_begin];
-      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += Dot(&L.coef[blk.coef + std::size_t(j) * st], &dY_[blk.mat], st);
+      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += CoefDot(L, blk, j, &dY_[blk.mat]);
     }
   });
   ge_ = r_;
@@ -133,14 +150,9 @@ void PdEngine::ProjectDualDirection() {
   ParallelFor(K, threads_, [&](int k, int) {
     for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
       const LayoutBlock& blk = L.blocks[b];
-      const std::size_t st = blk.Stride();
       const int* v = &L.vars[blk.var_begin];
       double* dy = &dY_[blk.mat];
-      for (int j = 0; j < blk.num_vars; ++j) {
-        const double wj = gw_[v[j]];
-        const double* f = &L.coef[blk.coef + std::size_t(j) * st];
-        for (std::size_t e = 0; e < st; ++e) dy[e] += wj * f[e];
-      }
+      for (int j = 0; j < blk.num_vars; ++j) CoefAxpy(L, blk, j, gw_[v[j]], dy);
     }
   });
 }
@@ -162,12 +174,9 @@ void PdEngine::Measure() {
       const int* v = &L.vars[blk.var_begin];
       for (std::size_t e = 0; e < st; ++e) fx[e] = -f0[e];
       for (int j = 0; j < blk.num_vars; ++j) {
-        const double* f = &L.coef[blk.coef + std::size_t(j) * st];
         const double xj = x[v[j]];
-        if (xj != 0.0) {
-          for (std::size_t e = 0; e < st; ++e) fx[e] += xj * f[e];
-        }
-        ay[v[j]] += Dot(f, &Y[blk.mat], st);
+        if (xj != 0.0) CoefAxpy(L, blk, j, xj, fx);
+        ay[v[j]] += CoefDot(L, blk, j, &Y[blk.mat]);
       }
       double rr = 0.0, rf = 0.0;
       for (std::size_t e = 0; e < st; ++e) {
@@ -242,15 +251,20 @@ bool PdEngine::FactorBlocks(bool barrier) {
           }
         }
       } else {
+        // A sparse block: the factors here (no H), its Schur part by SparseSchurPart.
+        const int dense_vars = blk.sparse ? 0 : nvars;
+        const double* coef = blk.sparse ? nullptr : &L.coef[blk.coef];
         const bool good = DispatchSize(n, [&](auto tag) {
           using Kn = DenseKernels<decltype(tag)::value>;
-          return Kn::Factor(z, y, lz, ly, zi, &LI_[blk.mat], &L.coef[blk.coef], nvars, w.h.data(), w.g.data(), w.t1.data(),
+          return Kn::Factor(z, y, lz, ly, zi, &LI_[blk.mat], coef, dense_vars, w.h.data(), w.g.data(), w.t1.data(),
                             w.t2.data(), n, barrier, wb);
         });
         if (!good) {
           ok[k] = 0;
           return;
         }
+        if (blk.sparse) SparseSchurPart(L, blk, zi, barrier ? zi : y, barrier ? wb : 1.0, w.g.data(), w.t1.data(), w.t3.data(),
+                                        &w.sparse);
       }
       if (nvars == 0) continue;
       MatMap G(w.g.data(), nvars, nvars);
@@ -286,7 +300,6 @@ void PdEngine::Rhs(double sigma_mu, bool corrector, const Eigen::VectorXd& r) {
     for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
       const LayoutBlock& blk = L.blocks[b];
       const int n = blk.size;
-      const std::size_t st = blk.Stride();
       const double* zi = &Zi_[blk.mat];
       const double* y = &Y[blk.mat];
       const double* rr = &R_[blk.mat];
@@ -303,7 +316,7 @@ void PdEngine::Rhs(double sigma_mu, bool corrector, const Eigen::VectorXd& r) {
         });
       }
       const int* v = &L.vars[blk.var_begin];
-      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += Dot(&L.coef[blk.coef + std::size_t(j) * st], W, st);
+      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += CoefDot(L, blk, j, W);
     }
   });
   rhs_ = -r;
@@ -331,8 +344,7 @@ void PdEngine::Directions(double sigma_mu, bool corrector) {
       for (int j = 0; j < blk.num_vars; ++j) {
         const double d = dx_[v[j]];
         if (d == 0.0) continue;
-        const double* f = &L.coef[blk.coef + std::size_t(j) * st];
-        for (std::size_t e = 0; e < st; ++e) dz[e] += d * f[e];
+        CoefAxpy(L, blk, j, d, dz);
       }
       if (blk.diagonal) {
         for (int i = 0; i < n; ++i) {
@@ -464,8 +476,7 @@ PdOutcome PdEngine::RunPrimalDual() {
     const std::size_t st = blk.Stride();
     const double sq = std::sqrt(double(blk.size));
     for (int j = 0; j < blk.num_vars; ++j) {
-      const double* f = &L.coef[blk.coef + std::size_t(j) * st];
-      const double fn = std::sqrt(Dot(f, f, st));
+      const double fn = std::sqrt(CoefNorm2(L, blk, j));
       gmax = std::max(gmax, fn);
       fsum[L.vars[blk.var_begin + j]] += fn * sq;
     }
@@ -679,10 +690,7 @@ bool PdEngine::SetSlackFromX() {
     const double* f0 = &L.f0[blk.mat];
     for (std::size_t e = 0; e < st; ++e) z[e] = -f0[e];
     const int* v = &L.vars[blk.var_begin];
-    for (int j = 0; j < blk.num_vars; ++j) {
-      const double* f = &L.coef[blk.coef + std::size_t(j) * st];
-      for (std::size_t e = 0; e < st; ++e) z[e] += x[v[j]] * f[e];
-    }
+    for (int j = 0; j < blk.num_vars; ++j) CoefAxpy(L, blk, j, x[v[j]], z);
     double* lz = &LZ_[blk.mat];
     std::copy(z, z + st, lz);
     if (blk.diagonal) {
@@ -748,11 +756,8 @@ bool PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& wei
       double* out = &vec_partial_[std::size_t(k) * m];
       for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
         const LayoutBlock& blk = L.blocks[b];
-        const std::size_t st = blk.Stride();
         const int* v = &L.vars[blk.var_begin];
-        for (int j = 0; j < blk.num_vars; ++j) {
-          out[v[j]] -= weights[b] * Dot(&L.coef[blk.coef + std::size_t(j) * st], &Zi_[blk.mat], st);
-        }
+        for (int j = 0; j < blk.num_vars; ++j) out[v[j]] -= weights[b] * CoefDot(L, blk, j, &Zi_[blk.mat]);
       }
     });
     g = lin;

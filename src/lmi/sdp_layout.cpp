@@ -31,7 +31,46 @@ void Densify(const SdpBlock& b, const BlockCoefficient& k, double* out) {
   }
 }
 
+// Coefficient k of block b as lower-triangle entries (row >= col), sorted by column then
+// row, zeros dropped; a repeated position keeps its last value, as Densify does.
+void LowerEntries(const SdpBlock& b, const BlockCoefficient& k, std::vector<std::pair<std::pair<int, int>, double>>* out) {
+  out->clear();
+  const int n = b.size;
+  if (k.IsDense()) {
+    for (int c = 0; c < n; ++c)
+      for (int r = c; r < n; ++r)
+        if (k.dense(r, c) != 0.0) out->push_back({{c, r}, k.dense(r, c)});
+    return;
+  }
+  for (const SymEntry& e : k.entries) out->push_back({{std::min(e.row, e.col), std::max(e.row, e.col)}, e.value});
+  std::stable_sort(out->begin(), out->end(), [](const auto& a, const auto& c) { return a.first < c.first; });
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < out->size(); ++i) {
+    if (w > 0 && (*out)[w - 1].first == (*out)[i].first) {
+      (*out)[w - 1].second = (*out)[i].second;
+    } else {
+      (*out)[w++] = (*out)[i];
+    }
+  }
+  out->resize(w);
+  out->erase(std::remove_if(out->begin(), out->end(), [](const auto& a) { return a.second == 0.0; }), out->end());
+}
+
+std::size_t LowerNonzeros(const SdpBlock& b, const BlockCoefficient& k) {
+  if (!k.IsDense()) return k.entries.size();
+  std::size_t nz = 0;
+  for (int c = 0; c < b.size; ++c)
+    for (int r = c; r < b.size; ++r) nz += k.dense(r, c) != 0.0;
+  return nz;
+}
+
 }  // namespace
+
+bool PreferSparseCoefficients(int size, int num_vars, std::size_t lower_nonzeros) {
+  if (size < 24 || num_vars == 0) return false;
+  const double lower = double(size) * (size + 1) / 2.0;
+  return double(lower_nonzeros) <= 0.1 * lower * num_vars;
+}
 
 LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& norm2, double f0_norm2) {
   LayoutScaling s;
@@ -44,12 +83,14 @@ LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& 
   return s;
 }
 
-SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixed) {
+SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixed, CoefficientStorage storage) {
   SdpLayout L;
   L.m = p.num_vars;
   const int nb = static_cast<int>(p.blocks.size());
   L.blocks.resize(nb);
   std::size_t coef_total = 0;
+  L.sp_ptr.push_back(0);
+  std::vector<std::pair<std::pair<int, int>, double>> entries;
   for (int b = 0; b < nb; ++b) {
     const SdpBlock& sb = p.blocks[b];
     LayoutBlock& lb = L.blocks[b];
@@ -57,14 +98,34 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixe
     lb.diagonal = sb.diagonal;
     lb.var_begin = static_cast<int>(L.vars.size());
     lb.mat = L.total_mat;
+    std::size_t nonzeros = 0;
     for (const BlockCoefficient& k : sb.coefficients) {
       if (k.var > 0) {
         L.vars.push_back(k.var - 1);
         ++lb.num_vars;
+        if (!sb.diagonal && storage == CoefficientStorage::kAuto) nonzeros += LowerNonzeros(sb, k);
       }
     }
-    lb.coef = coef_total;
-    coef_total += std::size_t(lb.num_vars) * lb.Stride();
+    lb.sparse = !sb.diagonal && lb.num_vars > 0 &&
+                (storage == CoefficientStorage::kSparse ||
+                 (storage == CoefficientStorage::kAuto && PreferSparseCoefficients(lb.size, lb.num_vars, nonzeros)));
+    if (lb.sparse) {
+      // (the column-major (col, row) order of LowerEntries is kept: rows ascending per column)
+      lb.coef = L.sp_ptr.size() - 1;
+      for (const BlockCoefficient& k : sb.coefficients) {
+        if (k.var == 0) continue;
+        LowerEntries(sb, k, &entries);
+        for (const auto& [pos, v] : entries) {
+          L.sp_col.push_back(pos.first);
+          L.sp_row.push_back(pos.second);
+          L.sp_val.push_back(v);
+        }
+        L.sp_ptr.push_back(L.sp_val.size());
+      }
+    } else {
+      lb.coef = coef_total;
+      coef_total += std::size_t(lb.num_vars) * lb.Stride();
+    }
     L.total_mat += lb.Stride();
     L.total_dim += lb.size;
     L.max_size = std::max(L.max_size, lb.size);
@@ -79,7 +140,7 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixe
     for (const BlockCoefficient& k : sb.coefficients) {
       if (k.var == 0) {
         Densify(sb, k, &L.f0[lb.mat]);
-      } else {
+      } else if (!lb.sparse) {
         Densify(sb, k, &L.coef[lb.coef + std::size_t(j) * lb.Stride()]);
         ++j;
       }
@@ -90,12 +151,7 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixe
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(L.m);
   for (int b = 0; b < nb; ++b) {
     const LayoutBlock& lb = L.blocks[b];
-    for (int j = 0; j < lb.num_vars; ++j) {
-      const double* f = &L.coef[lb.coef + std::size_t(j) * lb.Stride()];
-      double s = 0.0;
-      for (std::size_t e = 0; e < lb.Stride(); ++e) s += f[e] * f[e];
-      norm2[L.vars[lb.var_begin + j]] += s;
-    }
+    for (int j = 0; j < lb.num_vars; ++j) norm2[L.vars[lb.var_begin + j]] += CoefNorm2(L, lb, j);
   }
   for (int i = 0; i < L.m; ++i) {
     if (norm2[i] == 0.0) L.unused_vars.push_back(i);
@@ -117,6 +173,10 @@ SdpLayout BuildLayout(const SdpProblem& p, bool scale, const LayoutScaling* fixe
     const LayoutBlock& lb = L.blocks[b];
     for (int j = 0; j < lb.num_vars; ++j) {
       const double di = L.d[L.vars[lb.var_begin + j]];
+      if (lb.sparse) {
+        for (std::size_t e = L.sp_ptr[lb.coef + j]; e < L.sp_ptr[lb.coef + j + 1]; ++e) L.sp_val[e] *= di;
+        continue;
+      }
       double* f = &L.coef[lb.coef + std::size_t(j) * lb.Stride()];
       for (std::size_t e = 0; e < lb.Stride(); ++e) f[e] *= di;
     }

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/lmi/sdp_problem.hpp"
 
 namespace fzlmi::lmi::internal {
@@ -19,9 +20,14 @@ namespace fzlmi::lmi::internal {
 struct LayoutBlock {
   int size = 0;
   bool diagonal = false;
+  /// The coefficients are kept as lists of lower-triangle entries (SdpLayout::sp_*), not
+  /// as dense matrices: large blocks whose F_i have few nonzeros (max-cut, Lovasz theta,
+  /// sparse control data), where dense storage costs m b^2 memory and the dense Schur
+  /// assembly m b^3 time.
+  bool sparse = false;
   int num_vars = 0;        ///< coefficient matrices stored (F_0 not counted)
   int var_begin = 0;       ///< into SdpLayout::vars
-  std::size_t coef = 0;    ///< into SdpLayout::coef: num_vars * Stride()
+  std::size_t coef = 0;    ///< dense: into SdpLayout::coef, num_vars * Stride(); sparse: into sp_ptr
   std::size_t mat = 0;     ///< into per-block matrix arrays (Stride() doubles); F_0 too
   /// Doubles per matrix of this block: size^2, or size for a diagonal block.
   std::size_t Stride() const { return diagonal ? std::size_t(size) : std::size_t(size) * size; }
@@ -31,7 +37,12 @@ struct SdpLayout {
   int m = 0;  ///< variables
   std::vector<LayoutBlock> blocks;
   std::vector<int> vars;      ///< 0-based variable indices, per block, ascending
-  std::vector<double> coef;   ///< scaled coefficient matrices
+  std::vector<double> coef;   ///< scaled coefficient matrices (dense blocks)
+  /// Sparse blocks: coefficient j of block b is entries sp_ptr[b.coef + j] .. sp_ptr[b.coef + j + 1]
+  /// of (sp_row, sp_col, sp_val), lower triangle (row >= col), sorted by column then row.
+  std::vector<std::size_t> sp_ptr;
+  std::vector<int> sp_row, sp_col;
+  std::vector<double> sp_val;
   std::vector<double> f0;     ///< scaled F_0, total_mat doubles
   Eigen::VectorXd c;          ///< scaled cost
   Eigen::VectorXd d;          ///< variable scaling
@@ -62,6 +73,66 @@ LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& 
 
 /// Builds the layout. With `scale` false, d = 1, s0 = sc = 1 (kept for tests); with `fixed`,
 /// that scaling instead of p's own.
-SdpLayout BuildLayout(const SdpProblem& p, bool scale = true, const LayoutScaling* fixed = nullptr);
+SdpLayout BuildLayout(const SdpProblem& p, bool scale = true, const LayoutScaling* fixed = nullptr,
+                      CoefficientStorage storage = CoefficientStorage::kAuto);
+
+/// Whether kAuto stores a non-diagonal block of this size with `lower_nonzeros` entries in
+/// the lower triangles of its `num_vars` coefficients sparsely.
+bool PreferSparseCoefficients(int size, int num_vars, std::size_t lower_nonzeros);
+
+// ---- access to coefficient j of a block, whatever its storage ----
+// X is the block's full matrix (b x b column-major, or b numbers for a diagonal block).
+
+/// <F_j, X> (for a sparse block: off-diagonal entries count X(r, c) + X(c, r)).
+inline double CoefDot(const SdpLayout& L, const LayoutBlock& blk, int j, const double* X) {
+  if (!blk.sparse) {
+    const std::size_t st = blk.Stride();
+    const double* f = &L.coef[blk.coef + std::size_t(j) * st];
+    double s = 0.0;
+    for (std::size_t i = 0; i < st; ++i) s += f[i] * X[i];
+    return s;
+  }
+  const std::size_t n = std::size_t(blk.size);
+  double s = 0.0;
+  for (std::size_t e = L.sp_ptr[blk.coef + j]; e < L.sp_ptr[blk.coef + j + 1]; ++e) {
+    const std::size_t r = std::size_t(L.sp_row[e]), c = std::size_t(L.sp_col[e]);
+    s += r == c ? L.sp_val[e] * X[c * n + r] : L.sp_val[e] * (X[c * n + r] + X[r * n + c]);
+  }
+  return s;
+}
+
+/// X += a F_j.
+inline void CoefAxpy(const SdpLayout& L, const LayoutBlock& blk, int j, double a, double* X) {
+  if (!blk.sparse) {
+    const std::size_t st = blk.Stride();
+    const double* f = &L.coef[blk.coef + std::size_t(j) * st];
+    for (std::size_t i = 0; i < st; ++i) X[i] += a * f[i];
+    return;
+  }
+  const std::size_t n = std::size_t(blk.size);
+  for (std::size_t e = L.sp_ptr[blk.coef + j]; e < L.sp_ptr[blk.coef + j + 1]; ++e) {
+    const std::size_t r = std::size_t(L.sp_row[e]), c = std::size_t(L.sp_col[e]);
+    const double v = a * L.sp_val[e];
+    X[c * n + r] += v;
+    if (r != c) X[r * n + c] += v;
+  }
+}
+
+/// ||F_j||_F^2.
+inline double CoefNorm2(const SdpLayout& L, const LayoutBlock& blk, int j) {
+  if (!blk.sparse) {
+    const std::size_t st = blk.Stride();
+    const double* f = &L.coef[blk.coef + std::size_t(j) * st];
+    double s = 0.0;
+    for (std::size_t i = 0; i < st; ++i) s += f[i] * f[i];
+    return s;
+  }
+  double s = 0.0;
+  for (std::size_t e = L.sp_ptr[blk.coef + j]; e < L.sp_ptr[blk.coef + j + 1]; ++e) {
+    const double v = L.sp_val[e];
+    s += L.sp_row[e] == L.sp_col[e] ? v * v : 2.0 * v * v;
+  }
+  return s;
+}
 
 }  // namespace fzlmi::lmi::internal

@@ -42,6 +42,19 @@ enum class SchurMethod {
   kSparse,  ///< SuiteSparse CHOLMOD (supernodal/simplicial, AMD ordering)
 };
 
+/// How each block keeps its coefficient matrices F_i (and so how its part of the Schur
+/// complement is assembled).
+enum class CoefficientStorage {
+  /// Sparse for a non-diagonal block of size >= 24 whose coefficients have at most 10 % of
+  /// their lower triangles nonzero; dense otherwise (every SPEC family, SDPLIB's control,
+  /// hinf and truss problems).
+  kAuto,
+  kDense,   ///< every block dense: b^2 numbers per coefficient, Schur part from H_j = LZ^-1 F_j LY
+  /// Every non-diagonal block as lists of entries: memory by the nonzeros, Schur part by
+  /// the sparse formulas of Fujisawa-Kojima-Nakata (docs/lmi-solver.md).
+  kSparse,
+};
+
 enum class SolverStatus {
   kOptimal,           ///< gap and residuals within tolerance
   kMarginal,          ///< margin mode: |t*| <= margin_tolerance (feasible but not strictly)
@@ -57,6 +70,7 @@ enum class SolverStatus {
 };
 
 const char* ToString(SolverStatus s);
+const char* ToString(CoefficientStorage s);
 const char* ToString(SolveMode m);
 
 struct BarrierSolverOptions {
@@ -86,6 +100,8 @@ struct BarrierSolverOptions {
   /// for every thread count: blocks are cut into fixed chunks reduced in a fixed order.
   int num_threads = 1;
   SchurMethod schur = SchurMethod::kAuto;
+  /// Dense or sparse coefficient storage per block (kAuto: from each block's size and fill).
+  CoefficientStorage coefficient_storage = CoefficientStorage::kAuto;
   /// kAuto picks CHOLMOD when m >= sparse_min_vars and the Schur pattern's density is at
   /// most sparse_max_density.
   int sparse_min_vars = 300;
@@ -156,6 +172,7 @@ struct BarrierSolverSummary {
   int num_vars = 0;
   int num_blocks = 0;
   bool sparse_schur = false;  ///< CHOLMOD was used
+  int sparse_coefficient_blocks = 0;  ///< blocks whose coefficients were kept sparse
   int num_threads = 1;
   /// Block generation: relaxations solved (0: not used, the whole problem was solved).
   int block_generation_rounds = 0;
