@@ -1,6 +1,7 @@
 // Google Benchmark of the LMI core's BarrierSolver on the SPEC reference sizes
 // (../shared/bench/SPEC.md), of building a 30,000-block problem with the modelling API,
-// of the dense and CHOLMOD Schur paths, and of one versus two threads.
+// of the dense and CHOLMOD Schur paths, of one versus two threads, and of dense versus
+// sparse coefficient storage on one large sparse block (max-cut, theta).
 //
 //   build/bench/bench_lmi --benchmark_filter=Spec
 //
@@ -15,6 +16,7 @@
 #include <map>
 #include <string>
 
+#include "../tests/lmi/classic_sdps.hpp"
 #include "../tests/lmi/spec_families.hpp"
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
@@ -139,6 +141,25 @@ void BM_SchurPath(benchmark::State& state) {
   state.SetLabel(sparse ? "cholmod" : "dense");
 }
 
+// CoefficientStorage on SDPLIB-style problems with one large sparse block.
+void BM_CoefficientStorage(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const bool theta = state.range(1) != 0;
+  const bool sparse = state.range(2) != 0;
+  const lmi::SdpProblem p = theta ? testing::Theta(n, 0.2, 4) : testing::MaxCut(n, 0.1, 1);
+  lmi::BarrierSolverOptions o;
+  o.coefficient_storage = sparse ? lmi::CoefficientStorage::kSparse : lmi::CoefficientStorage::kDense;
+  const lmi::BarrierSolver solver(o);
+  lmi::BarrierSolverResult r;
+  for (auto _ : state) {
+    r = solver.Solve(p, lmi::SolveMode::kMinimiseObjective);
+    benchmark::DoNotOptimize(r.x.data());
+  }
+  Report(state, r);
+  state.counters["m"] = p.num_vars;
+  state.SetLabel(std::string(theta ? "theta" : "maxcut") + (sparse ? " sparse" : " dense"));
+}
+
 int RegisterAll() {
   for (const SpecSize& s : kSizes) {
     benchmark::RegisterBenchmark((std::string("Spec/") + s.name).c_str(), BM_Spec, &s, 1, true)
@@ -172,6 +193,12 @@ int RegisterAll() {
       ->ArgsProduct({{50, 200, 800, 3200}, {0, 1}})
       ->Unit(benchmark::kMillisecond)
       ->MinTime(0.2);
+  benchmark::RegisterBenchmark("CoefficientStorage", BM_CoefficientStorage)
+      ->Args({50, 0, 0})->Args({50, 0, 1})->Args({100, 0, 0})->Args({100, 0, 1})->Args({200, 0, 0})->Args({200, 0, 1})
+      ->Args({400, 0, 1})->Args({50, 1, 0})->Args({50, 1, 1})->Args({100, 1, 0})->Args({100, 1, 1})->Args({200, 1, 1})
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.2)
+      ->UseRealTime();
   return 0;
 }
 const int registered = RegisterAll();

@@ -11,6 +11,7 @@
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/lmi/random_sdp.hpp"
 #include "fzlmi/lmi/sdpa_io.hpp"
+#include "lmi/classic_sdps.hpp"
 #include "lmi/csdp_peer.hpp"
 #include "lmi/sdp_layout.hpp"
 #include "lmi/sparse_schur.hpp"
@@ -240,68 +241,14 @@ TEST(SparseCoefficients, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(a.x, b.x);  // bitwise
 }
 
-// max-cut relaxation of a random graph (the SDPA dual of max <L/4, X>, diag X = 1) and the
-// Lovasz theta function of another, as SDPLIB writes them.
-SdpProblem MaxCut(int n, double p, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  SdpProblem s;
-  s.num_vars = n;
-  s.c = Eigen::VectorXd::Ones(n);
-  SdpBlock b;
-  b.size = n;
-  Eigen::MatrixXd lap = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (u(rng) < p) {
-        lap(i, j) = lap(j, i) = -1.0;
-        lap(i, i) += 1.0;
-        lap(j, j) += 1.0;
-      }
-  BlockCoefficient f0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i; j < n; ++j)
-      if (lap(i, j) != 0.0) f0.entries.push_back({i, j, lap(i, j) / 4.0});
-  b.coefficients.push_back(f0);
-  for (int i = 0; i < n; ++i) b.coefficients.push_back({i + 1, Eigen::MatrixXd(), {{i, i, 1.0}}});
-  s.blocks.push_back(b);
-  return s;
-}
-
-SdpProblem Theta(int n, double p, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<std::pair<int, int>> edges;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (u(rng) < p) edges.push_back({i, j});
-  SdpProblem s;
-  s.num_vars = 1 + int(edges.size());
-  s.c = Eigen::VectorXd::Zero(s.num_vars);
-  s.c[0] = 1.0;
-  SdpBlock b;
-  b.size = n;
-  BlockCoefficient f0;  // J
-  f0.dense = Eigen::MatrixXd::Ones(n, n);
-  b.coefficients.push_back(f0);
-  BlockCoefficient t;
-  t.var = 1;
-  for (int i = 0; i < n; ++i) t.entries.push_back({i, i, 1.0});
-  b.coefficients.push_back(t);
-  for (std::size_t e = 0; e < edges.size(); ++e)
-    b.coefficients.push_back({int(e) + 2, Eigen::MatrixXd(), {{edges[e].first, edges[e].second, 1.0}}});
-  s.blocks.push_back(b);
-  return s;
-}
-
 TEST(SparseCoefficients, MaxCutAndThetaAgreeWithCsdp) {
   const std::string csdp = fzlmi::testing::FindCsdp();
   if (csdp.empty()) GTEST_SKIP() << "csdp is not installed (scripts/install-deps --peers)";
   const fs::path dir = fs::temp_directory_path() / ("fzlmi_sparse_coef_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::vector<std::pair<std::string, SdpProblem>> cases = {
-      {"maxcut60", MaxCut(60, 0.15, 1)}, {"maxcut90", MaxCut(90, 0.08, 2)}, {"theta30", Theta(30, 0.3, 3)},
-      {"theta45", Theta(45, 0.2, 4)}};
+      {"maxcut60", fzlmi::testing::MaxCut(60, 0.15, 1)}, {"maxcut90", fzlmi::testing::MaxCut(90, 0.08, 2)}, {"theta30", fzlmi::testing::Theta(30, 0.3, 3)},
+      {"theta45", fzlmi::testing::Theta(45, 0.2, 4)}};
   for (const auto& [name, p] : cases) {
     SCOPED_TRACE(name);
     const fs::path f = dir / (name + ".dat-s");
