@@ -95,8 +95,12 @@ PdEngine::PdEngine(const SdpLayout& layout, const BarrierSolverOptions& options)
   for (auto* v : {&Z, &Y, &R_, &LZ_, &LY_, &Zi_, &LI_, &dZ_, &dY_, &C_}) v->assign(L.total_mat, 0.0);
   x = Eigen::VectorXd::Zero(L.m);
   AY_ = rhs_ = dx_ = r_ = gw_ = ge_ = Eigen::VectorXd::Zero(L.m);
-  gram_.Init(L, schur_.sparse());
-  AssembleGram();
+  // The Gram matrix <F_i, F_j> serves project_dual_direction only (an m x m factorisation:
+  // seconds for the thousands of variables of a theta problem).
+  if (opt.project_dual_direction) {
+    gram_.Init(L, schur_.sparse());
+    AssembleGram();
+  }
 }
 
 // G_ij = sum_b <F_i^b, F_j^b> (a diagonal block's entries count once), in chunk order.
