@@ -11,6 +11,7 @@
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "sim/batch_simulator_internal.hpp"
 
 // Counts heap allocations, to report allocations per step next to the speed.
 static std::atomic<long long> g_allocations{0};
@@ -50,6 +51,36 @@ void BM_Rk4ObserverLoop(benchmark::State& state) {
   state.counters["allocs_per_run"] = static_cast<double>(allocs);
 }
 BENCHMARK(BM_Rk4ObserverLoop)->Arg(20000)->Arg(200000)->Unit(benchmark::kMillisecond);
+
+/// Four copies of that loop (different masses) integrated together by SimulateBatch, one per
+/// SIMD lane: items are run steps, so the time per item compares with BM_Rk4ObserverLoop/200000.
+/// Arg 0: the variant the CPU selects (AVX2 where present); 1: the baseline (SSE2) variant.
+void BM_Rk4ObserverLoopBatch(benchmark::State& state) {
+  const long long steps = 200000;
+  std::vector<fzlmi::sim::BuiltScenario> built;
+  fzlmi::sim::Scenario sc;
+  for (int l = 0; l < 4; ++l) {
+    sc = PaperScenario("both", true);
+    sc.simulation.options.t_end = static_cast<double>(steps) * sc.simulation.options.dt;
+    sc.robot.m2 = 1.0 + 0.1 * l;
+    built.push_back(fzlmi::sim::BuildScenario(sc));
+  }
+  std::vector<fzlmi::sim::ClosedLoop<2>*> loops;
+  std::vector<Eigen::VectorXd> y0;
+  for (auto& b : built) {
+    loops.push_back(b.loop.get());
+    y0.push_back(b.y0);
+  }
+  const std::vector<std::vector<fzlmi::sim::SampleObserver<2>*>> observers(4);
+  const auto variant = state.range(0) ? fzlmi::sim::internal::BatchVariant::kBaseline
+                                      : fzlmi::sim::internal::BatchVariant::kAuto;
+  for (auto _ : state) {
+    auto sums = fzlmi::sim::internal::SimulateBatchWith(variant, loops, y0, sc.simulation.options, observers, {});
+    benchmark::DoNotOptimize(sums[0].steps);
+  }
+  state.SetItemsProcessed(state.iterations() * steps * 4);
+}
+BENCHMARK(BM_Rk4ObserverLoopBatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 /// The same loop on the general path (ClosedLoop<2> with the specialised kernel off).
 void BM_Rk4ObserverLoopGeneralPath(benchmark::State& state) {

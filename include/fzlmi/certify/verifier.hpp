@@ -51,6 +51,10 @@ class CouplingScaledArm final : public robot::BasicManipulator<2> {
   double PotentialEnergy(const Vec& q) const override { return arm_->PotentialEnergy(q); }
   robot::UncertaintySelection uncertainty() const override { return arm_->uncertainty(); }
   void set_uncertainty(robot::UncertaintySelection s) override { arm_->set_uncertainty(s); }
+  bool AsTwoLinkForm(robot::TwoLinkForm* form) const override {
+    *form = robot::TwoLinkForm{arm_.get(), scale_};
+    return true;
+  }
   void Evaluate(const Vec& q, const Vec& qd, robot::ModelTerms<2>* t) const override;
   /// The arm's F (the scale changes G only).
   void Drift(const Vec& q, const Vec& qd, Vec* F) const override { arm_->Drift(q, qd, F); }

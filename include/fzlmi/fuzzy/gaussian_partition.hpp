@@ -50,6 +50,14 @@ class GaussianPartition {
   static double Exp(double b);
   /// True when EvaluateNormalized takes the one-exp path.
   bool regular() const { return regular_; }
+  /// The constants of the one-exp path (meaningful when regular()), for an evaluator of
+  /// several variables or runs at once that must reproduce RegularExponent and
+  /// RegularMemberships bit for bit (src/sim/batch_kernel.hpp).
+  struct RegularForm {
+    double c0, delta, inv_delta, b_scale;
+    const double* step_factor;  ///< exp(-(2j - 1) a), j = 1..size()-1
+  };
+  RegularForm regular_form() const { return {c0_, delta_, inv_delta_, b_scale_, step_factor_.data()}; }
 
  private:
   void EvaluateNormalizedGeneral(double z, double* mu) const;

@@ -25,6 +25,16 @@ bool ParseUncertainty(const std::string& text, UncertaintySelection* out);
 inline bool HasTauC(UncertaintySelection s) { return s == UncertaintySelection::kTauC || s == UncertaintySelection::kBoth; }
 inline bool HasTauD(UncertaintySelection s) { return s == UncertaintySelection::kTauD || s == UncertaintySelection::kBoth; }
 
+class TwoLinkArm;
+
+/// How a model's G, F and d of (2) follow from a TwoLinkArm: the arm's own terms, then G's
+/// off-diagonal times `coupling_scale`. A batched evaluator (SIMD across runs,
+/// sim/batch_simulator.hpp) reproduces Evaluate's G, F, d from this, bit for bit.
+struct TwoLinkForm {
+  const TwoLinkArm* arm = nullptr;
+  double coupling_scale = 1.0;
+};
+
 /// Every term of (1) and (2) at one (q, qd).
 template <int N>
 struct ModelTerms {
@@ -114,6 +124,10 @@ class BasicManipulator {
   /// value as Drift. The verification's f* = F(q, qd-hat) is evaluated at every sample at the
   /// pose of the sample's own terms.
   virtual void DriftAtPose(const ModelTerms<N>& /*at_q*/, const Vec& q, const Vec& qd, Vec* F) const { Drift(q, qd, F); }
+
+  /// True (and *form set) when G, F and d of Evaluate are those of a TwoLinkForm; the
+  /// default (false) keeps a model out of batched evaluation (it then runs per run).
+  virtual bool AsTwoLinkForm(TwoLinkForm* /*form*/) const { return false; }
 
   /// qdd of (1) for the torque u: F + G u + d.
   Vec Acceleration(const Vec& q, const Vec& qd, const Vec& u) const {

@@ -65,6 +65,18 @@ class TwoLinkArm final : public BasicManipulator<2> {
   void DriftAtPose(const ModelTerms<2>& at_q, const Vec& q, const Vec& qd, Vec* F) const override;
 
   const TwoLinkArmOptions& options() const { return options_; }
+  bool AsTwoLinkForm(TwoLinkForm* form) const override {
+    *form = TwoLinkForm{this, 1.0};
+    return true;
+  }
+
+  /// The constant factors Evaluate multiplies by, for an evaluator of several arms at once
+  /// (src/robot/two_link_lanes.hpp) that must give Evaluate's values bit for bit.
+  struct Factors {
+    double m11, m12, neg_m12, m22, g1, g2;  ///< (m1 + m2) l1 l1, m2 l1 l2, -m2 l1 l2, m2 l2 l2, -g (m1 + m2) l1, -g m2 l2
+    int tau_c_multiple[2];                  ///< k of sin(k q_i) by angle addition (0: the direct sine)
+  };
+  Factors factors() const { return {m11_, m12_, neg_m12_, m22_, g1_, g2_, {tau_c_multiple_[0], tau_c_multiple_[1]}}; }
 
  private:
   /// M, c, g, tau_c and G of Evaluate (what F needs).

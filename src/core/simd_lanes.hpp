@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// W = 4 doubles in one vector (GCC/Clang vector extensions), one lane per simulation run
+/// (sim/batch_simulator.hpp). Arithmetic on V4 is element-wise IEEE arithmetic, so a lane's
+/// value is bit for bit the scalar one as long as every operation is the scalar path's, in its
+/// order, and no multiply-add is contracted (the code using these types is compiled for a
+/// baseline target and for AVX2 without FMA). The functions are always inlined, so that they
+/// take the instruction set of the caller (a function with a target attribute).
+
+#include <cstring>
+
+#include "core/vector_math.hpp"
+
+#define FZLMI_LANES_INLINE inline __attribute__((always_inline))
+
+// The helpers take and return 32-byte vectors; they are always inlined (no call, so no ABI
+// to change), which GCC's -Wpsabi note does not see.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace fzlmi::internal {
+
+constexpr int kLanes = 4;
+using V4 = double __attribute__((vector_size(32)));
+using M4 = long long __attribute__((vector_size(32)));  ///< a lane mask: all ones or zero
+
+FZLMI_LANES_INLINE V4 Splat(double v) { return V4{v, v, v, v}; }
+/// Lane-wise m ? a : b.
+FZLMI_LANES_INLINE V4 Sel(M4 m, V4 a, V4 b) { return m ? a : b; }
+FZLMI_LANES_INLINE bool Any(M4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
+/// exp, sin and cos of each lane by the two-lane calls of vector_math.hpp (lanes 0-1, then
+/// 2-3): each lane gets the value its argument gets in any lane of any call.
+FZLMI_LANES_INLINE V4 Exp4(V4 x) {
+  double in[4], out[4];
+  std::memcpy(in, &x, sizeof x);
+  Exp2(in, out);
+  Exp2(in + 2, out + 2);
+  V4 r;
+  std::memcpy(&r, out, sizeof r);
+  return r;
+}
+FZLMI_LANES_INLINE void SinCos4(V4 x, V4* s, V4* c) {
+  double in[4], so[4], co[4];
+  std::memcpy(in, &x, sizeof x);
+  SinCos2(in, so, co);
+  SinCos2(in + 2, so + 2, co + 2);
+  std::memcpy(s, so, sizeof so);
+  std::memcpy(c, co, sizeof co);
+}
+
+}  // namespace fzlmi::internal
+
+#pragma GCC diagnostic pop

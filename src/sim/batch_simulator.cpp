@@ -1,0 +1,304 @@
+#include "fzlmi/sim/batch_simulator.hpp"
+
+// The kernel's 32-byte vectors only cross always-inlined calls (simd_lanes.hpp).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "fzlmi/core/error.hpp"
+#include "sim/batch_kernel.hpp"
+#include "sim/batch_simulator_internal.hpp"
+
+namespace fzlmi::sim {
+
+namespace internal {
+
+namespace {
+
+constexpr int kPacket = Eigen::internal::packet_traits<double>::size;  // the scalar path's reductions
+
+using StepFn = int (*)(const BatchLanes&, const BatchRef&, const BatchRef&, double, double, double* const*,
+                       const double* const*, V4*);
+
+// The two compiled variants of one step; the kernel is always inlined into each, so each gets
+// its target's instructions (AVX2 without FMA: no contraction can change a rounding).
+__attribute__((target("avx2"))) int StepAvx2(const BatchLanes& c, const BatchRef& rm, const BatchRef& re, double h,
+                                             double limit, double* const* y, const double* const* k1, V4* work) {
+  return Rk4StepLanes<kPacket>(c, rm, re, h, limit, y, k1, work);
+}
+int StepBaseline(const BatchLanes& c, const BatchRef& rm, const BatchRef& re, double h, double limit,
+                 double* const* y, const double* const* k1, V4* work) {
+  return Rk4StepLanes<kPacket>(c, rm, re, h, limit, y, k1, work);
+}
+
+bool LaneInScope(const ClosedLoop<2>& loop) {
+  if (!loop.specialised()) return false;
+  if (loop.controller().theta_g_bound != control::ThetaGBound::kElementwise) return false;
+  robot::TwoLinkForm form;
+  if (!loop.robot().AsTwoLinkForm(&form) || form.arm == nullptr) return false;
+  const auto& fz = loop.fuzzy();
+  if (!fz.options().normalized) return false;
+  for (const auto& p : fz.options().partitions)
+    if (!p.regular() || p.size() != 3) return false;
+  return true;
+}
+
+void Notify(const std::vector<SampleObserver<2>*>& observers, const ClosedLoopSample<2>& s) {
+  for (auto* o : observers) o->OnSample(s);
+}
+
+BatchLanes MakeLanes(ClosedLoop<2>* const* loops) {
+  BatchLanes c{};
+  robot::TwoLinkForm forms[kLanes];
+  for (int l = 0; l < kLanes; ++l) loops[l]->robot().AsTwoLinkForm(&forms[l]);
+  c.arm = robot::internal::MakeTwoLinkLanes(forms);
+  for (int l = 0; l < kLanes; ++l) {
+    const ClosedLoop<2>& loop = *loops[l];
+    const auto& fz = loop.fuzzy();
+    for (int v = 0; v < 4; ++v) {
+      const auto& p = fz.options().partitions[static_cast<std::size_t>(v)];
+      const auto f = p.regular_form();
+      c.c0[v][l] = f.c0;
+      c.delta[v][l] = f.delta;
+      c.inv_delta[v][l] = f.inv_delta;
+      c.b_scale[v][l] = f.b_scale;
+      c.sf0[v][l] = f.step_factor[0];
+      c.sf1[v][l] = f.step_factor[1];
+      c.partition[v][l] = &p;
+    }
+    for (int i = 0; i < 2; ++i) c.f_extra_is_qd2[i][l] = fz.f_extra_input(i) == 3 ? -1 : 0;
+    c.observer[l] = loop.mode() == ControlMode::kObserver ? -1 : 0;
+    const auto& k = loop.controller();
+    c.neg_gamma1[l] = -k.gamma1;
+    c.neg_gamma2[l] = -k.gamma2;
+    c.gamma1[l] = k.gamma1;
+    c.f_M[l] = k.f_M;
+    c.f_ball[l] = k.f_M * k.f_M * (1.0 - control::kBoundaryTolerance);
+    c.g_m[l] = k.g_m;
+    c.g_M[l] = k.g_M;
+    c.box_lo[l] = k.g_m * (1.0 + control::kBoundaryTolerance);
+    c.box_hi[l] = k.g_M * (1.0 - control::kBoundaryTolerance);
+    c.standard[l] = k.projection == control::ProjectionForm::kStandard ? -1 : 0;
+    const auto& btp = loop.matrices().BtP;
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        c.K[i][j][l] = k.K(i, j);
+        c.L[i][j][l] = k.L(i, j);
+      }
+      for (int j = 0; j < 4; ++j) c.btp[i][j][l] = btp(i, j);
+    }
+  }
+  return c;
+}
+
+void EvaluateRefs(ClosedLoop<2>* const* loops, double t, BatchRef* r) {
+  for (int l = 0; l < kLanes; ++l) {
+    double q[2], qd[2], qdd[2];
+    loops[l]->reference().Evaluate(t, q, qd, qdd);
+    for (int i = 0; i < 2; ++i) {
+      r->q[i][l] = q[i];
+      r->qd[i][l] = qd[i];
+      r->qdd[i][l] = qdd[i];
+    }
+  }
+}
+
+/// One batch of 1..kLanes runs in scope (RK4); the other slots hold copies of run 0, never
+/// observed. Mirrors Simulate's RK4 branch run by run.
+void RunBatch(StepFn step, std::span<ClosedLoop<2>* const> loops, std::span<const Eigen::VectorXd> y0,
+              const SimulationOptions& opt, std::span<const std::vector<SampleObserver<2>*>> observers,
+              std::span<Eigen::VectorXd> y_final, SimulationSummary* sums) {
+  const int n = static_cast<int>(loops.size());
+  const auto start = std::chrono::steady_clock::now();
+  ClosedLoop<2>* lane_loop[kLanes];
+  for (int l = 0; l < kLanes; ++l) lane_loop[l] = loops[l < n ? l : 0];
+  const BatchLanes c = MakeLanes(lane_loop);
+  constexpr int m = kBatchState;
+  Eigen::VectorXd y[kLanes], k1[kLanes];
+  bool active[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    y[l] = y0[static_cast<std::size_t>(l < n ? l : 0)];
+    k1[l] = Eigen::VectorXd::Zero(m);
+    active[l] = l < n;
+  }
+  double t = 0.0;
+  auto finish = [&](int l, Termination term, const char* msg, double t_final) {
+    SimulationSummary& s = sums[l];
+    s.termination = term;
+    s.message = msg;
+    s.t_final = t_final;
+    if (s.steps == 0) s.min_step = 0.0;
+    s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!y_final.empty()) y_final[static_cast<std::size_t>(l)] = y[l];
+    active[l] = false;
+  };
+  auto any_active = [&] {
+    for (int l = 0; l < n; ++l)
+      if (active[l]) return true;
+    return false;
+  };
+  for (int l = 0; l < n; ++l) {
+    sums[l].integrator = IntegratorKind::kRk4;
+    sums[l].min_step = std::numeric_limits<double>::infinity();
+    const double* p = y[l].data();
+    bool bad = false;
+    double big = 0.0;
+    for (int i = 0; i < m; ++i) bad |= !std::isfinite(p[i]);
+    for (int i = 0; i < 8; ++i) big = std::max(big, std::abs(p[i]));
+    if (bad || big > opt.divergence_limit)
+      finish(l, Termination::kDiverged, "the initial state is not finite or beyond the divergence limit", 0.0);
+  }
+  // The kernel reads each lane's whole state (AoS, as the scalar first stage, its sample and
+  // the observers use it) and works in structure-of-arrays layout inside. A finished lane's
+  // slot runs on a copy of its last state, whose results nobody reads.
+  alignas(32) V4 work[5 * m];
+  Eigen::VectorXd frozen[kLanes];
+  double* y_ptr[kLanes];
+  const double* k1_ptr[kLanes];
+  auto point = [&](int l) {
+    if (active[l]) {
+      y_ptr[l] = y[l].data();
+    } else {
+      if (frozen[l].size() == 0) frozen[l] = y[l];
+      y_ptr[l] = frozen[l].data();
+    }
+    k1_ptr[l] = k1[l].data();
+  };
+  BatchRef r_mid{}, r_end{};
+  const double dt = opt.dt;
+  const long long nsteps = static_cast<long long>(std::ceil(opt.t_end / dt - 1e-9));
+  for (long long k = 0; k < nsteps && any_active(); ++k) {
+    t = static_cast<double>(k) * dt;
+    const double h = std::min(dt, opt.t_end - t);
+    for (int l = 0; l < n; ++l) {
+      if (!active[l]) continue;
+      loops[l]->Derivative(t, y[l], &k1[l]);
+      Notify(observers[static_cast<std::size_t>(l)], loops[l]->sample());
+      if (sums[l].steps + 1 > opt.max_steps) finish(l, Termination::kMaxSteps, "max_steps reached", t);
+    }
+    if (!any_active()) break;
+    EvaluateRefs(lane_loop, t + 0.5 * h, &r_mid);
+    EvaluateRefs(lane_loop, t + h, &r_end);
+    for (int l = 0; l < kLanes; ++l) point(l);
+    const int diverged = step(c, r_mid, r_end, h, opt.divergence_limit, y_ptr, k1_ptr, work);
+    for (int l = 0; l < n; ++l) {
+      if (!active[l]) continue;
+      SimulationSummary& s = sums[l];
+      s.derivative_evaluations += 4;
+      ++s.steps;
+      s.min_step = std::min(s.min_step, h);
+      s.max_step = std::max(s.max_step, h);
+      if (diverged & (1 << l)) {
+        finish(l, Termination::kDiverged, "state not finite or beyond divergence_limit", t + h);
+        continue;
+      }
+      const double v = loops[l]->Restore(&y[l]);
+      if (v > 0.0) {
+        ++s.restorations;
+        s.max_restoration = std::max(s.max_restoration, v);
+      }
+    }
+  }
+  t = opt.t_end;
+  for (int l = 0; l < n; ++l) {
+    if (!active[l]) continue;
+    loops[l]->Derivative(t, y[l], &k1[l]);
+    ++sums[l].derivative_evaluations;
+    Notify(observers[static_cast<std::size_t>(l)], loops[l]->sample());
+    finish(l, Termination::kCompleted, "", t);
+  }
+}
+
+void Validate(std::size_t lanes, std::span<const Eigen::VectorXd> y0, std::size_t observer_lists, std::size_t finals,
+              const SimulationOptions& opt, const Eigen::Index* sizes) {
+  std::string why;
+  if (!opt.IsValid(&why)) throw InputError("simulation options: " + why);
+  if (y0.size() != lanes || observer_lists != lanes || (finals != 0 && finals != lanes))
+    throw InputError("simulation batch: one initial state, observer list (and final state) per run is needed");
+  for (std::size_t l = 0; l < lanes; ++l)
+    if (y0[l].size() != sizes[l]) throw InputError("simulation: initial state has the wrong size");
+}
+
+StepFn ChooseStep(BatchVariant v) {
+  if (v == BatchVariant::kAvx2 && !BatchAvx2Available()) throw std::logic_error("the CPU has no AVX2");
+  if (v == BatchVariant::kBaseline) return StepBaseline;
+  if (v == BatchVariant::kAvx2) return StepAvx2;
+  return BatchAvx2Available() ? StepAvx2 : StepBaseline;
+}
+
+}  // namespace
+
+bool BatchAvx2Available() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+bool BatchInScope(std::span<ClosedLoop<2>* const> loops, const SimulationOptions& options) {
+  if (options.integrator != IntegratorKind::kRk4) return false;
+  for (const auto* l : loops)
+    if (l == nullptr || !LaneInScope(*l)) return false;
+  return true;
+}
+
+std::vector<SimulationSummary> SimulateBatchWith(BatchVariant variant, std::span<ClosedLoop<2>* const> loops,
+                                                 std::span<const Eigen::VectorXd> y0, const SimulationOptions& options,
+                                                 std::span<const std::vector<SampleObserver<2>*>> observers,
+                                                 std::span<Eigen::VectorXd> y_final) {
+  std::vector<Eigen::Index> sizes;
+  for (const auto* l : loops) {
+    if (l == nullptr) throw InputError("simulation batch: a run has no closed loop");
+    sizes.push_back(l->state_size());
+  }
+  Validate(loops.size(), y0, observers.size(), y_final.size(), options, sizes.data());
+  const StepFn step = ChooseStep(variant);
+  std::vector<SimulationSummary> out(loops.size());
+  for (std::size_t first = 0; first < loops.size(); first += kLanes) {
+    const std::size_t count = std::min<std::size_t>(kLanes, loops.size() - first);
+    const auto lo = loops.subspan(first, count);
+    if (BatchInScope(lo, options)) {
+      RunBatch(step, lo, y0.subspan(first, count), options, observers.subspan(first, count),
+               y_final.empty() ? y_final : y_final.subspan(first, count), out.data() + first);
+    } else {
+      for (std::size_t l = first; l < first + count; ++l)
+        out[l] = Simulate<2>(*loops[l], y0[l], options, observers[l], y_final.empty() ? nullptr : &y_final[l]);
+    }
+  }
+  return out;
+}
+
+}  // namespace internal
+
+template <int N>
+std::vector<SimulationSummary> SimulateBatch(std::span<ClosedLoop<N>* const> loops, std::span<const Eigen::VectorXd> y0,
+                                             const SimulationOptions& options,
+                                             std::span<const std::vector<SampleObserver<N>*>> observers,
+                                             std::span<Eigen::VectorXd> y_final) {
+  if constexpr (N == 2) {
+    return internal::SimulateBatchWith(internal::BatchVariant::kAuto, loops, y0, options, observers, y_final);
+  } else {
+    std::vector<Eigen::Index> sizes;
+    for (const auto* l : loops) {
+      if (l == nullptr) throw InputError("simulation batch: a run has no closed loop");
+      sizes.push_back(l->state_size());
+    }
+    internal::Validate(loops.size(), y0, observers.size(), y_final.size(), options, sizes.data());
+    std::vector<SimulationSummary> out;
+    for (std::size_t l = 0; l < loops.size(); ++l)
+      out.push_back(Simulate<N>(*loops[l], y0[l], options, observers[l], y_final.empty() ? nullptr : &y_final[l]));
+    return out;
+  }
+}
+
+template std::vector<SimulationSummary> SimulateBatch<2>(std::span<ClosedLoop<2>* const>,
+                                                         std::span<const Eigen::VectorXd>, const SimulationOptions&,
+                                                         std::span<const std::vector<SampleObserver<2>*>>,
+                                                         std::span<Eigen::VectorXd>);
+template std::vector<SimulationSummary> SimulateBatch<Eigen::Dynamic>(
+    std::span<ClosedLoop<Eigen::Dynamic>* const>, std::span<const Eigen::VectorXd>, const SimulationOptions&,
+    std::span<const std::vector<SampleObserver<Eigen::Dynamic>*>>, std::span<Eigen::VectorXd>);
+
+}  // namespace fzlmi::sim
