@@ -35,6 +35,11 @@ int ResolveJobs(int jobs, int runs) {
 }
 
 void RunIndexed(int count, const RunnerOptions& options, const std::function<void(int)>& task) {
+  RunGrouped(count, 1, options, [&](int first, int /*n*/) { task(first); });
+}
+
+void RunGrouped(int count, int group, const RunnerOptions& options, const std::function<void(int, int)>& task) {
+  if (group < 1) throw InputError("campaign: the group size must be >= 1");
   std::string why;
   if (!options.IsValid(&why)) throw InputError("campaign: " + why);
   if (count < 0) throw InputError("campaign: negative number of runs");
@@ -44,7 +49,8 @@ void RunIndexed(int count, const RunnerOptions& options, const std::function<voi
     if (options.progress) options.progress({0, 0, elapsed()});
     return;
   }
-  const int jobs = ResolveJobs(options.jobs, count);
+  const int groups = (count + group - 1) / group;
+  const int jobs = ResolveJobs(options.jobs, groups);
 
   std::atomic<int> next{0};
   std::atomic<int> done{0};
@@ -58,10 +64,11 @@ void RunIndexed(int count, const RunnerOptions& options, const std::function<voi
   auto worker = [&] {
     for (;;) {
       if (stop.load(std::memory_order_relaxed)) break;
-      const int i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= count) break;
+      const int g = next.fetch_add(1, std::memory_order_relaxed);
+      if (g >= groups) break;
+      const int i = g * group, n = std::min(group, count - i);
       try {
-        task(i);
+        task(i, n);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (failed_index < 0 || i < failed_index) {
@@ -70,7 +77,7 @@ void RunIndexed(int count, const RunnerOptions& options, const std::function<voi
         }
         stop.store(true, std::memory_order_relaxed);
       }
-      done.fetch_add(1, std::memory_order_relaxed);
+      done.fetch_add(n, std::memory_order_relaxed);
     }
     std::lock_guard<std::mutex> lock(mu);
     --workers_left;

@@ -3,11 +3,13 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
 #include "fzlmi/sim/metrics.hpp"
+#include "fzlmi/sim/batch_simulator.hpp"
 #include "fzlmi/sim/simulator.hpp"
 
 namespace fzlmi::certify {
@@ -376,22 +378,34 @@ sim::Scenario Verifier::ReplayScenario(int index) const {
   return sc;
 }
 
-RunSummary Verifier::RunOne(int index, RunTrace* trace, std::string* trajectory_csv) const {
+struct Verifier::Prepared {
   RunSummary out;
-  out.scenario = Draw(index);
-  const sim::Scenario sc = ReplayScenario(index);
+  sim::Scenario sc;
+  std::shared_ptr<robot::BasicManipulator<2>> plant;
+  std::unique_ptr<sim::ClosedLoop<2>> loop;
+  Eigen::VectorXd y0;
+  design::LoopMatrices lm;
+  std::unique_ptr<CheckObserver> obs;
+  std::unique_ptr<sim::TrajectoryRecorder<2>> rec;
+  std::vector<sim::SampleObserver<2>*> observers;
+};
+
+std::unique_ptr<Verifier::Prepared> Verifier::Prepare(int index, RunTrace* trace, bool trajectory) const {
+  auto p = std::make_unique<Prepared>();
+  p->out.scenario = Draw(index);
+  p->sc = ReplayScenario(index);
+  const sim::Scenario& sc = p->sc;
   robot::TwoLinkArmOptions ro = sc.robot;
   ro.uncertainty = sc.simulation.uncertainty;
   auto arm = std::make_shared<robot::TwoLinkArm>(ro);
-  std::shared_ptr<robot::BasicManipulator<2>> plant = arm;
-  if (coupling_scale_ < 1.0) plant = std::make_shared<CouplingScaledArm>(arm, coupling_scale_);
-  sim::ClosedLoop<2> loop(plant, fuzzy::FuzzyRuleBases(sc.fuzzy), sc.controller, sc.simulation.reference,
-                          sc.simulation.mode);
-  const auto& fz = loop.fuzzy();
-  const Eigen::VectorXd y0 =
-      loop.MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
-                     Eigen::VectorXd::Constant(fz.total_f_rules(), sc.simulation.initial.theta_f),
-                     Eigen::VectorXd::Constant(fz.total_g_rules(), sc.simulation.initial.theta_g));
+  p->plant = arm;
+  if (coupling_scale_ < 1.0) p->plant = std::make_shared<CouplingScaledArm>(arm, coupling_scale_);
+  p->loop = std::make_unique<sim::ClosedLoop<2>>(p->plant, fuzzy::FuzzyRuleBases(sc.fuzzy), sc.controller,
+                                                 sc.simulation.reference, sc.simulation.mode);
+  const auto& fz = p->loop->fuzzy();
+  p->y0 = p->loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
+                             Eigen::VectorXd::Constant(fz.total_f_rules(), sc.simulation.initial.theta_f),
+                             Eigen::VectorXd::Constant(fz.total_g_rules(), sc.simulation.initial.theta_g));
   // z(0) = (x-bar(0), e(0)) or e(0).
   double qr[2], qdr[2], qddr[2];
   sc.simulation.reference.Evaluate(0.0, qr, qdr, qddr);
@@ -403,27 +417,54 @@ RunSummary Verifier::RunOne(int index, RunTrace* trace, std::string* trajectory_
   } else {
     z0 = e0;
   }
-  const design::LoopMatrices lm = design::LoopMatrices::From(design::Gains{certificate_.K, certificate_.L});
-  CheckObserver obs(claims_, z0, certificate_, lm, plant.get(), observer_, settings_.diagnostic_stride, trace,
-                    settings_.trace_interval);
-  std::vector<sim::SampleObserver<2>*> observers{&obs};
-  std::unique_ptr<sim::TrajectoryRecorder<2>> rec;
-  if (trajectory_csv) {
-    rec = std::make_unique<sim::TrajectoryRecorder<2>>(2, sc.simulation.options.output_dt);
-    observers.push_back(rec.get());
+  p->lm = design::LoopMatrices::From(design::Gains{certificate_.K, certificate_.L});
+  p->obs = std::make_unique<CheckObserver>(claims_, z0, certificate_, p->lm, p->plant.get(), observer_,
+                                           settings_.diagnostic_stride, trace, settings_.trace_interval);
+  p->observers.push_back(p->obs.get());
+  if (trajectory) {
+    p->rec = std::make_unique<sim::TrajectoryRecorder<2>>(2, sc.simulation.options.output_dt);
+    p->observers.push_back(p->rec.get());
   }
-  const sim::SimulationSummary sum = sim::Simulate<2>(loop, y0, sc.simulation.options, observers);
-  if (rec) {
-    rec->Finish();
-    *trajectory_csv = rec->Csv();
+  return p;
+}
+
+RunSummary Verifier::Collect(Prepared& p, const sim::SimulationSummary& sum, std::string* trajectory_csv) const {
+  if (p.rec && trajectory_csv) {
+    p.rec->Finish();
+    *trajectory_csv = p.rec->Csv();
   }
+  RunSummary& out = p.out;
   out.termination = sim::ToString(sum.termination);
   out.t_final = sum.t_final;
   out.completed = sum.termination == sim::Termination::kCompleted;
-  out.transient = obs.checker().transient();
-  out.worst = obs.checker().worst();
-  out.diagnostics = obs.diagnostics();
-  out.violated = obs.checker().violated();
+  out.transient = p.obs->checker().transient();
+  out.worst = p.obs->checker().worst();
+  out.diagnostics = p.obs->diagnostics();
+  out.violated = p.obs->checker().violated();
+  return std::move(out);
+}
+
+RunSummary Verifier::RunOne(int index, RunTrace* trace, std::string* trajectory_csv) const {
+  auto p = Prepare(index, trace, trajectory_csv != nullptr);
+  const sim::SimulationSummary sum = sim::Simulate<2>(*p->loop, p->y0, p->sc.simulation.options, p->observers);
+  return Collect(*p, sum, trajectory_csv);
+}
+
+std::vector<RunSummary> Verifier::RunGroup(int first, int count) const {
+  std::vector<std::unique_ptr<Prepared>> runs;
+  std::vector<sim::ClosedLoop<2>*> loops;
+  std::vector<Eigen::VectorXd> y0;
+  std::vector<std::vector<sim::SampleObserver<2>*>> observers;
+  for (int i = first; i < first + count; ++i) {
+    runs.push_back(Prepare(i, nullptr, false));
+    loops.push_back(runs.back()->loop.get());
+    y0.push_back(runs.back()->y0);
+    observers.push_back(runs.back()->observers);
+  }
+  // Every run has the scenario's options (only the drawn model, reference and state differ).
+  const auto sums = sim::SimulateBatch<2>(loops, y0, scenario_.simulation.options, observers);
+  std::vector<RunSummary> out;
+  for (std::size_t k = 0; k < runs.size(); ++k) out.push_back(Collect(*runs[k], sums[k], nullptr));
   return out;
 }
 
@@ -432,7 +473,13 @@ CampaignResult Verifier::Run(const RunnerOptions& options) const {
   r.seed = settings_.seed;
   r.jobs = ResolveJobs(options.jobs, settings_.runs);
   const auto start = std::chrono::steady_clock::now();
-  r.per_run = RunCampaign<RunSummary>(settings_.runs, options, [this](int i) { return RunOne(i); });
+  std::vector<std::optional<RunSummary>> slots(static_cast<std::size_t>(settings_.runs));
+  RunGrouped(settings_.runs, kGroup, options, [&](int first, int count) {
+    auto group = RunGroup(first, count);
+    for (int k = 0; k < count; ++k) slots[static_cast<std::size_t>(first + k)].emplace(std::move(group[static_cast<std::size_t>(k)]));
+  });
+  r.per_run.reserve(slots.size());
+  for (auto& s : slots) r.per_run.push_back(std::move(*s));
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Reduce(&r);
   return r;

@@ -29,8 +29,28 @@ FZLMI_LANES_INLINE V4 Splat(double v) { return V4{v, v, v, v}; }
 FZLMI_LANES_INLINE V4 Sel(M4 m, V4 a, V4 b) { return m ? a : b; }
 FZLMI_LANES_INLINE bool Any(M4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 
+/// Unaligned 32-byte load and store (one instruction each: a load that matches one earlier
+/// store is forwarded from it).
+using V4u = double __attribute__((vector_size(32), aligned(8)));
+FZLMI_LANES_INLINE V4 Load4(const double* p) { return *reinterpret_cast<const V4u*>(p); }
+FZLMI_LANES_INLINE void Store4(double* p, V4 v) { *reinterpret_cast<V4u*>(p) = v; }
+
+using V2l = double __attribute__((vector_size(16)));
+FZLMI_LANES_INLINE V2l Low(V4 x) { return __builtin_shufflevector(x, x, 0, 1); }
+FZLMI_LANES_INLINE V2l High(V4 x) { return __builtin_shufflevector(x, x, 2, 3); }
+FZLMI_LANES_INLINE V4 Join(V2l lo, V2l hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3); }
+
 /// exp, sin and cos of each lane by the two-lane calls of vector_math.hpp (lanes 0-1, then
-/// 2-3): each lane gets the value its argument gets in any lane of any call.
+/// 2-3), the same functions Exp2 and SinCos2 call: each lane gets the value its argument gets
+/// in any lane of any call.
+#if FZLMI_HAVE_LIBMVEC
+FZLMI_LANES_INLINE V4 Exp4(V4 x) { return Join(_ZGVbN2v_exp(Low(x)), _ZGVbN2v_exp(High(x))); }
+FZLMI_LANES_INLINE void SinCos4(V4 x, V4* s, V4* c) {
+  const V2l lo = Low(x), hi = High(x);
+  *s = Join(_ZGVbN2v_sin(lo), _ZGVbN2v_sin(hi));
+  *c = Join(_ZGVbN2v_cos(lo), _ZGVbN2v_cos(hi));
+}
+#else
 FZLMI_LANES_INLINE V4 Exp4(V4 x) {
   double in[4], out[4];
   std::memcpy(in, &x, sizeof x);
@@ -48,6 +68,7 @@ FZLMI_LANES_INLINE void SinCos4(V4 x, V4* s, V4* c) {
   std::memcpy(s, so, sizeof so);
   std::memcpy(c, co, sizeof co);
 }
+#endif
 
 }  // namespace fzlmi::internal
 

@@ -231,7 +231,7 @@ FZLMI_LANES_INLINE void Transpose4(V4* a) {
 FZLMI_LANES_INLINE void ToLanes(const double* const* lanes, V4* __restrict out) {
   for (int i = 0; i < kBatchState; i += 4) {
     V4 a[4];
-    for (int l = 0; l < kLanes; ++l) std::memcpy(&a[l], lanes[l] + i, sizeof(V4));
+    for (int l = 0; l < kLanes; ++l) a[l] = fzlmi::internal::Load4(lanes[l] + i);
     Transpose4(a);
     for (int j = 0; j < 4; ++j) out[i + j] = a[j];
   }
@@ -240,7 +240,7 @@ FZLMI_LANES_INLINE void FromLanes(const V4* __restrict in, double* const* lanes)
   for (int i = 0; i < kBatchState; i += 4) {
     V4 a[4] = {in[i], in[i + 1], in[i + 2], in[i + 3]};
     Transpose4(a);
-    for (int l = 0; l < kLanes; ++l) std::memcpy(lanes[l] + i, &a[l], sizeof(V4));
+    for (int l = 0; l < kLanes; ++l) fzlmi::internal::Store4(lanes[l] + i, a[l]);
   }
 }
 

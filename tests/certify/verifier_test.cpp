@@ -156,6 +156,51 @@ TEST(Verifier, ReproducibleFromItsSeedAndIdenticalForAnyJobs) {
   EXPECT_NE(a.per_run[0].scenario.x0, c.per_run[0].scenario.x0);
 }
 
+void ExpectSameRun(const RunSummary& a, const RunSummary& b, const std::string& what) {
+  EXPECT_EQ(a.termination, b.termination) << what;
+  EXPECT_EQ(a.t_final, b.t_final) << what;
+  EXPECT_EQ(a.transient, b.transient) << what;
+  EXPECT_EQ(a.completed, b.completed) << what;
+  EXPECT_EQ(a.violated, b.violated) << what;
+  for (int k = 0; k < kCheckCount; ++k) {
+    const auto &x = a.worst[static_cast<size_t>(k)], &y = b.worst[static_cast<size_t>(k)];
+    EXPECT_EQ(x.ratio, y.ratio) << what << " check " << k;
+    EXPECT_EQ(x.time, y.time) << what << " check " << k;
+    EXPECT_EQ(x.samples, y.samples) << what << " check " << k;
+    EXPECT_EQ(x.violations, y.violations) << what << " check " << k;
+  }
+  EXPECT_EQ(a.diagnostics.condition_ratio, b.diagnostics.condition_ratio) << what;
+  EXPECT_EQ(a.diagnostics.condition_time, b.diagnostics.condition_time) << what;
+  EXPECT_EQ(a.diagnostics.gamma_ratio, b.diagnostics.gamma_ratio) << what;
+  EXPECT_EQ(a.diagnostics.gamma_time, b.diagnostics.gamma_time) << what;
+  EXPECT_EQ(a.diagnostics.samples, b.diagnostics.samples) << what;
+  EXPECT_EQ(a.scenario.x0, b.scenario.x0) << what;
+}
+
+// The campaign integrates runs four at a time (sim::SimulateBatch): every run's summary must
+// be the one RunOne (the scalar simulator, what `fzlmi simulate` replays) gives, for any
+// --jobs; 10 runs leave a last group of two.
+TEST(Verifier, BatchedCampaignEqualsTheRunsOneByOneForAnyJobs) {
+  for (const CertificateView& cert : {SfCertificate(), testing::ObdCertificate()}) {
+    const sim::Scenario sc = testing::PaperScenario();
+    VerifySettings s = FastSettings(sc, 10);
+    s.t_end = 1.0;
+    const Verifier v(sc, cert, s);
+    RunnerOptions one, two;
+    one.jobs = 1;
+    two.jobs = 2;
+    const CampaignResult a = v.Run(one), b = v.Run(two);
+    ASSERT_EQ(a.per_run.size(), 10u);
+    ASSERT_EQ(b.per_run.size(), 10u);
+    for (int i = 0; i < 10; ++i) {
+      const RunSummary single = v.RunOne(i);
+      ExpectSameRun(a.per_run[static_cast<size_t>(i)], single, cert.condition + " run " + std::to_string(i));
+      ExpectSameRun(b.per_run[static_cast<size_t>(i)], single, cert.condition + " jobs 2 run " + std::to_string(i));
+    }
+    EXPECT_GT(a.per_run[0].worst[0].samples, 900);
+  }
+}
+
 TEST(Verifier, CertificateAndConfigMustDescribeTheSameLoop) {
   CertificateView cert = SfCertificate();
   cert.bound_inputs.f_M = 30.0;

@@ -40,6 +40,11 @@ int ResolveJobs(int jobs, int runs);
 /// index below a started one has been started).
 void RunIndexed(int count, const RunnerOptions& options, const std::function<void(int)>& task);
 
+/// RunIndexed over fixed groups of indices: task(first, n) for first = 0, group, 2 group, ...
+/// with n = min(group, count - first), the groups on the pool as RunIndexed's indices (so what
+/// each task computes does not depend on the thread count). Progress counts indices.
+void RunGrouped(int count, int group, const RunnerOptions& options, const std::function<void(int, int)>& task);
+
 /// RunIndexed collecting each run's result at its index.
 template <class Result>
 std::vector<Result> RunCampaign(int count, const RunnerOptions& options, const std::function<Result(int)>& run) {

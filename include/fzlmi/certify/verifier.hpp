@@ -100,6 +100,12 @@ class Verifier {
 
   /// One run (thread-safe: every call builds its own loop). `trace` receives its time series.
   RunSummary RunOne(int index, RunTrace* trace = nullptr, std::string* trajectory_csv = nullptr) const;
+  /// Runs first..first+count-1 integrated together (sim::SimulateBatch: the same results as
+  /// RunOne for each, bit for bit). Thread-safe like RunOne.
+  std::vector<RunSummary> RunGroup(int first, int count) const;
+  /// Runs per RunGroup in a campaign: the groups are fixed by index (runs 4k..4k+3), so the
+  /// results do not depend on --jobs.
+  static constexpr int kGroup = 4;
   /// The campaign, deterministic for a seed whatever `options.jobs`.
   CampaignResult Run(const RunnerOptions& options) const;
 
@@ -117,6 +123,9 @@ class Verifier {
   const std::string& envelope_note() const { return envelope_note_; }
 
  private:
+  struct Prepared;  // one run's plant, loop, initial state and observers (verifier.cpp)
+  std::unique_ptr<Prepared> Prepare(int index, RunTrace* trace, bool trajectory) const;
+  RunSummary Collect(Prepared& p, const sim::SimulationSummary& sum, std::string* trajectory_csv) const;
   sim::Scenario scenario_;      ///< the config's loop with the certificate's gains and P
   CertificateView certificate_;
   VerifySettings settings_;
