@@ -66,9 +66,16 @@ inline TwoLinkLanes MakeTwoLinkLanes(const TwoLinkForm* forms) {
   return p;
 }
 
+/// Evaluate's other terms, for a caller that needs them (the sampled stage): M of the arm
+/// (row-major), c, g, tau_c, tau_d, sin q and cos q.
+struct TwoLinkLaneTerms {
+  V4 M[4], c[2], g[2], tau_c[2], tau_d[2], sin_q[2], cos_q[2];
+};
+
 /// G (row-major G[0..3]), F and d of W arms at q, qd (TwoLinkArm::Evaluate and, for a
-/// coupling scale, CouplingScaledArm's G).
-FZLMI_LANES_INLINE void EvaluateLanes(const TwoLinkLanes& p, const V4* q, const V4* qd, V4* G, V4* F, V4* d) {
+/// coupling scale, CouplingScaledArm's G); `terms`, when given, receives the others.
+FZLMI_LANES_INLINE void EvaluateLanes(const TwoLinkLanes& p, const V4* q, const V4* qd, V4* G, V4* F, V4* d,
+                                      TwoLinkLaneTerms* terms = nullptr) {
   V4 sn[2], cs[2];
   fzlmi::internal::SinCos4(q[0], &sn[0], &cs[0]);
   fzlmi::internal::SinCos4(q[1], &sn[1], &cs[1]);
@@ -117,6 +124,22 @@ FZLMI_LANES_INLINE void EvaluateLanes(const TwoLinkLanes& p, const V4* q, const 
   F[1] = (-G10) * v0 + (-G11) * v1;
   d[0] = (-G00) * td[0] + (-G01) * td[1];
   d[1] = (-G10) * td[0] + (-G11) * td[1];
+  if (terms) {
+    terms->M[0] = a;
+    terms->M[1] = b;
+    terms->M[2] = b;
+    terms->M[3] = dd;
+    terms->c[0] = c0;
+    terms->c[1] = c1v;
+    terms->g[0] = g0;
+    terms->g[1] = g1;
+    for (int i = 0; i < 2; ++i) {
+      terms->tau_c[i] = tc[i];
+      terms->tau_d[i] = td[i];
+      terms->sin_q[i] = sn[i];
+      terms->cos_q[i] = cs[i];
+    }
+  }
   G[0] = G00;
   G[1] = G01 * p.coupling;
   G[2] = G10 * p.coupling;

@@ -46,6 +46,17 @@ struct BatchLanes {
   V4 K[2][2], L[2][2], btp[2][4];
 };
 
+/// What the sampled stage computes besides dy, per lane (ClosedLoopSample's fields; x, x_hat
+/// and theta are the state's own).
+struct BatchSample {
+  V4 x_r[4], e[4], e_hat[4], qdd_r[2], u[2], f_hat[2], g_hat_raw[2], g_hat[2], s[2];
+  V4 mu[12], phi[2 * kBatchF], psi[2 * kBatchG];
+  robot::internal::TwoLinkLaneTerms terms;
+  V4 G[4], F[2], d[2];
+  M4 f_projection_active;
+  V4 g_clipped, g_hat_clamped;  // counts, as doubles
+};
+
 /// Reference values of each lane at one time.
 struct BatchRef {
   V4 q[2], qd[2], qdd[2];
@@ -99,8 +110,9 @@ FZLMI_LANES_INLINE V4 NormBallLanes(V4 norm2, V4 wt, V4 gamma, V4 bound, V4 ball
 }
 
 /// dy/dt of DerivativeTwoLink on every lane (SoA y, dy of kBatchState), without the sample.
-template <int P>
-FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V4* __restrict y, V4* __restrict d) {
+template <int P, bool kSample = false>
+FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V4* __restrict y, V4* __restrict d,
+                                 BatchSample* __restrict out = nullptr) {
   using fzlmi::internal::Sel;
   using fzlmi::internal::Splat;
   const V4 zero = {0.0, 0.0, 0.0, 0.0}, one = Splat(1.0);
@@ -115,7 +127,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   // The robot at the true state.
   const V4 q[2] = {x[0], x[2]}, qd[2] = {x[1], x[3]};
   V4 G[4], F[2], dr[2];
-  robot::internal::EvaluateLanes(c.arm, q, qd, G, F, dr);
+  robot::internal::EvaluateLanes(c.arm, q, qd, G, F, dr, kSample ? &out->terms : nullptr);
 
   // The fuzzy bases: memberships of the four inputs (GaussianPartition::RegularExponent and
   // RegularMemberships<3>, the branches on the nearest centre as selects).
@@ -176,6 +188,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   // s = B^T P e_used (left to right, as the fixed-size product sums).
   V4 s[2];
   for (int i = 0; i < 2; ++i) s[i] = ((c.btp[i][0] * eu[0] + c.btp[i][1] * eu[1]) + c.btp[i][2] * eu[2]) + c.btp[i][3] * eu[3];
+  V4 clamped = zero;
   const V4* tf = y + kBatchTf;
   const V4* tg = y + kBatchTg;
   V4* dtf = d + kBatchTf;
@@ -190,12 +203,19 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     const V4 g = ReduxLanes<kBatchG, P>(tg + kBatchG * i, psi);
     const V4 gh = Sel(g < c.g_m, c.g_m, Sel(c.g_M < g, c.g_M, g));  // std::clamp
     u[i] = (((-acc + r.qdd[i]) + c.K[i][0] * eu[2 * i]) + c.K[i][1] * eu[2 * i + 1]) / gh;
+    if constexpr (kSample) {
+      out->f_hat[i] = acc;
+      out->g_hat_raw[i] = g;
+      out->g_hat[i] = gh;
+      clamped += Sel(gh != g, one, zero);
+    }
   }
   const V4 fcoef = NormBallLanes(nf2, wf_theta, c.gamma1, c.f_M, c.f_ball, c.standard);
   const M4 active = fcoef != zero;
   if (fzlmi::internal::Any(active))
     for (int k = 0; k < 2 * kBatchF; ++k) dtf[k] = Sel(active, dtf[k] + fcoef * tf[k], dtf[k]);
   // The element-wise box of the Theta_g law (BoxHeldUpdate).
+  V4 held_count = zero;
   for (int i = 0; i < 2; ++i) {
     const V4 cg = c.neg_gamma2 * s[i] * u[i];
     for (int k = 0; k < kBatchG; ++k) {
@@ -203,6 +223,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
       const V4 th = tg[kBatchG * i + k];
       const M4 held = ((th <= c.box_lo) & (v < zero)) | ((th >= c.box_hi) & (v > zero));
       dtg[kBatchG * i + k] = Sel(held, zero, v);
+      if constexpr (kSample) held_count += Sel(held, one, zero);
     }
   }
   // Robot (2) and the observer (33)-(34).
@@ -213,6 +234,29 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     const V4 qbar = x[2 * i] - xh[2 * i];
     d[4 + 2 * i] = xh[2 * i + 1] + c.L[i][0] * qbar;
     d[4 + 2 * i + 1] = c.L[i][1] * qbar;
+  }
+  if constexpr (kSample) {
+    for (int k = 0; k < 4; ++k) {
+      out->x_r[k] = xr[k];
+      out->e[k] = e[k];
+      out->e_hat[k] = eh[k];
+      out->G[k] = G[k];
+    }
+    for (int i = 0; i < 2; ++i) {
+      out->qdd_r[i] = r.qdd[i];
+      out->u[i] = u[i];
+      out->s[i] = s[i];
+      out->F[i] = F[i];
+      out->d[i] = dr[i];
+    }
+    for (int v = 0; v < 4; ++v)
+      for (int k = 0; k < 3; ++k) out->mu[3 * v + k] = mu[v][k];
+    for (int k = 0; k < kBatchG; ++k) out->psi[k] = out->psi[kBatchG + k] = psi[k];
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < kBatchF; ++k) out->phi[kBatchF * i + k] = phi[i][k];
+    out->f_projection_active = active;
+    out->g_clipped = held_count;
+    out->g_hat_clamped = clamped;
   }
 }
 
@@ -244,15 +288,16 @@ FZLMI_LANES_INLINE void FromLanes(const V4* __restrict in, double* const* lanes)
   }
 }
 
-/// One RK4 step of every lane: y[l] (a whole state per lane, updated in place) advances by h
-/// from k1[l] = f(t, y[l]) with RK4's stages 2-4 and combination on the lanes (Simulate's
-/// Rk4Stage and Rk4Final, element for element); r_mid, r_end are the references at t + h / 2
-/// and t + h. Returns the lanes that diverged (bit l): a value not finite, or |x|, |x_hat|
-/// beyond `limit` (Simulate's probe and DivergedAfterProbe). `work` holds 5 * kBatchState.
+/// One RK4 step of every lane, stage 1 included: y_lanes[l] (each lane's whole state, read
+/// only) to SoA, k1 = f(t, y) with the sample, then RK4's stages 2-4 and combination (Simulate's
+/// Rk4Stage and Rk4Final, element for element); r_now, r_mid, r_end are the references at t,
+/// t + h / 2 and t + h. The new y stays in work[0..kBatchState) (StoreLanes writes it back), so
+/// that the sample's theta pointers into y_lanes still see the old state. With advance false,
+/// only stage 1. `work` holds 5 * kBatchState.
 template <int P>
-FZLMI_LANES_INLINE int Rk4StepLanes(const BatchLanes& c, const BatchRef& r_mid, const BatchRef& r_end, double h,
-                                    double limit, double* const* y_lanes, const double* const* k1_lanes,
-                                    V4* __restrict work) {
+FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now, const BatchRef& r_mid,
+                                     const BatchRef& r_end, double h, bool advance, const double* const* y_lanes,
+                                     BatchSample* __restrict sample, V4* __restrict work) {
   using fzlmi::internal::Splat;
   V4* __restrict y = work;
   V4* __restrict k1 = work + kBatchState;
@@ -260,7 +305,8 @@ FZLMI_LANES_INLINE int Rk4StepLanes(const BatchLanes& c, const BatchRef& r_mid, 
   V4* __restrict acc = work + 3 * kBatchState;
   V4* __restrict k = work + 4 * kBatchState;
   ToLanes(y_lanes, y);
-  ToLanes(k1_lanes, k1);
+  RhsLanes<P, true>(c, r_now, y, k1, sample);
+  if (!advance) return;
   const V4 hh = Splat(0.5 * h), hv = Splat(h), h6 = Splat(h / 6.0), two = Splat(2.0);
   for (int i = 0; i < kBatchState; ++i) tmp[i] = y[i] + hh * k1[i];
   RhsLanes<P>(c, r_mid, tmp, k);
@@ -274,17 +320,21 @@ FZLMI_LANES_INLINE int Rk4StepLanes(const BatchLanes& c, const BatchRef& r_mid, 
     acc[i] += two * k[i];
   }
   RhsLanes<P>(c, r_end, tmp, k);
+  for (int i = 0; i < kBatchState; ++i) y[i] = y[i] + h6 * (acc[i] + k[i]);
+}
+
+/// Writes work's y back to y_lanes; returns the lanes that diverged (bit l): a value not
+/// finite, or |x|, |x_hat| beyond `limit` (Simulate's probe and DivergedAfterProbe).
+FZLMI_LANES_INLINE int StoreLanes(const V4* __restrict work, double limit, double* const* y_lanes) {
+  using fzlmi::internal::Splat;
   const V4 zero = Splat(0.0), lim = Splat(limit);
   M4 bad = {0, 0, 0, 0};
-  for (int i = 0; i < kBatchState; ++i) {
-    y[i] = y[i] + h6 * (acc[i] + k[i]);
-    bad |= (y[i] - y[i]) != zero;  // NaN exactly when y_i is not finite
-  }
+  for (int i = 0; i < kBatchState; ++i) bad |= (work[i] - work[i]) != zero;  // NaN exactly when not finite
   for (int i = 0; i < 8; ++i) {
-    const V4 a = y[i] < zero ? -y[i] : y[i];
+    const V4 a = work[i] < zero ? -work[i] : work[i];
     bad |= a > lim;
   }
-  FromLanes(y, y_lanes);
+  FromLanes(work, y_lanes);
   int mask = 0;
   for (int l = 0; l < kLanes; ++l) mask |= bad[l] ? 1 << l : 0;
   return mask;

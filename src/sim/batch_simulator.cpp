@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "fzlmi/core/error.hpp"
@@ -21,19 +22,30 @@ namespace {
 
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;  // the scalar path's reductions
 
-using StepFn = int (*)(const BatchLanes&, const BatchRef&, const BatchRef&, double, double, double* const*,
-                       const double* const*, V4*);
+using StepFn = void (*)(const BatchLanes&, const BatchRef&, const BatchRef&, const BatchRef&, double, bool,
+                        const double* const*, BatchSample*, V4*);
+using StoreFn = int (*)(const V4*, double, double* const*);
 
-// The two compiled variants of one step; the kernel is always inlined into each, so each gets
-// its target's instructions (AVX2 without FMA: no contraction can change a rounding).
-__attribute__((target("avx2"))) int StepAvx2(const BatchLanes& c, const BatchRef& rm, const BatchRef& re, double h,
-                                             double limit, double* const* y, const double* const* k1, V4* work) {
-  return Rk4StepLanes<kPacket>(c, rm, re, h, limit, y, k1, work);
+// The two compiled variants; the kernel is always inlined into each, so each gets its
+// target's instructions (AVX2 without FMA: no contraction can change a rounding).
+__attribute__((target("avx2"))) void StepAvx2(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm,
+                                              const BatchRef& re, double h, bool advance, const double* const* y,
+                                              BatchSample* sample, V4* work) {
+  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
 }
-int StepBaseline(const BatchLanes& c, const BatchRef& rm, const BatchRef& re, double h, double limit,
-                 double* const* y, const double* const* k1, V4* work) {
-  return Rk4StepLanes<kPacket>(c, rm, re, h, limit, y, k1, work);
+__attribute__((target("avx2"))) int StoreAvx2(const V4* work, double limit, double* const* y) {
+  return StoreLanes(work, limit, y);
 }
+void StepBaseline(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm, const BatchRef& re, double h,
+                  bool advance, const double* const* y, BatchSample* sample, V4* work) {
+  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
+}
+int StoreBaseline(const V4* work, double limit, double* const* y) { return StoreLanes(work, limit, y); }
+
+struct Kernel {
+  StepFn step;
+  StoreFn store;
+};
 
 bool LaneInScope(const ClosedLoop<2>& loop) {
   if (!loop.specialised()) return false;
@@ -107,9 +119,61 @@ void EvaluateRefs(ClosedLoop<2>* const* loops, double t, BatchRef* r) {
   }
 }
 
+/// Lane l of the batched sample into a ClosedLoopSample (what the loop's own Derivative
+/// would have filled: the same values).
+void FillSample(const BatchSample& b, int l, double t, const Eigen::VectorXd& y, bool inertia_from_g,
+                ClosedLoopSample<2>* s) {
+  const double* yp = y.data();
+  s->t = t;
+  for (int k = 0; k < 4; ++k) {
+    s->x(k) = yp[k];
+    s->x_hat(k) = yp[4 + k];
+    s->x_r(k) = b.x_r[k][l];
+    s->e(k) = b.e[k][l];
+    s->e_hat(k) = b.e_hat[k][l];
+  }
+  for (int i = 0; i < 2; ++i) {
+    s->qdd_r(i) = b.qdd_r[i][l];
+    s->u(i) = b.u[i][l];
+    s->f_hat(i) = b.f_hat[i][l];
+    s->g_hat_raw(i) = b.g_hat_raw[i][l];
+    s->g_hat(i) = b.g_hat[i][l];
+    s->s(i) = b.s[i][l];
+  }
+  s->theta_f = yp + kBatchTf;
+  s->theta_g = yp + kBatchTg;
+  double* mu = s->basis.mu.data();
+  double* phi = s->basis.phi.data();
+  double* psi = s->basis.psi.data();
+  for (int k = 0; k < 12; ++k) mu[k] = b.mu[k][l];
+  for (int k = 0; k < 2 * kBatchF; ++k) phi[k] = b.phi[k][l];
+  for (int k = 0; k < 2 * kBatchG; ++k) psi[k] = b.psi[k][l];
+  auto& r = s->robot;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) r.G(i, j) = b.G[2 * i + j][l];
+    r.c(i) = b.terms.c[i][l];
+    r.g(i) = b.terms.g[i][l];
+    r.tau_c(i) = b.terms.tau_c[i][l];
+    r.tau_d(i) = b.terms.tau_d[i][l];
+    r.F(i) = b.F[i][l];
+    r.d(i) = b.d[i][l];
+    r.sin_q(i) = b.terms.sin_q[i][l];
+    r.cos_q(i) = b.terms.cos_q[i][l];
+  }
+  if (inertia_from_g) {
+    r.M = r.G.inverse();
+  } else {
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) r.M(i, j) = b.terms.M[2 * i + j][l];
+  }
+  s->f_projection_active = b.f_projection_active[l] != 0;
+  s->g_clipped = static_cast<int>(b.g_clipped[l]);
+  s->g_hat_clamped = static_cast<int>(b.g_hat_clamped[l]);
+}
+
 /// One batch of 1..kLanes runs in scope (RK4); the other slots hold copies of run 0, never
 /// observed. Mirrors Simulate's RK4 branch run by run.
-void RunBatch(StepFn step, std::span<ClosedLoop<2>* const> loops, std::span<const Eigen::VectorXd> y0,
+void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<const Eigen::VectorXd> y0,
               const SimulationOptions& opt, std::span<const std::vector<SampleObserver<2>*>> observers,
               std::span<Eigen::VectorXd> y_final, SimulationSummary* sums) {
   const int n = static_cast<int>(loops.size());
@@ -118,12 +182,16 @@ void RunBatch(StepFn step, std::span<ClosedLoop<2>* const> loops, std::span<cons
   for (int l = 0; l < kLanes; ++l) lane_loop[l] = loops[l < n ? l : 0];
   const BatchLanes c = MakeLanes(lane_loop);
   constexpr int m = kBatchState;
-  Eigen::VectorXd y[kLanes], k1[kLanes];
-  bool active[kLanes];
+  Eigen::VectorXd y[kLanes];
+  std::vector<ClosedLoopSample<2>> lane_sample;
+  bool active[kLanes], inertia_from_g[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     y[l] = y0[static_cast<std::size_t>(l < n ? l : 0)];
-    k1[l] = Eigen::VectorXd::Zero(m);
     active[l] = l < n;
+    lane_sample.push_back(lane_loop[l]->sample());  // sized like the loop's own
+    robot::TwoLinkForm form;
+    lane_loop[l]->robot().AsTwoLinkForm(&form);
+    inertia_from_g[l] = form.inertia_from_g;
   }
   double t = 0.0;
   auto finish = [&](int l, Termination term, const char* msg, double t_final) {
@@ -152,39 +220,43 @@ void RunBatch(StepFn step, std::span<ClosedLoop<2>* const> loops, std::span<cons
     if (bad || big > opt.divergence_limit)
       finish(l, Termination::kDiverged, "the initial state is not finite or beyond the divergence limit", 0.0);
   }
-  // The kernel reads each lane's whole state (AoS, as the scalar first stage, its sample and
-  // the observers use it) and works in structure-of-arrays layout inside. A finished lane's
-  // slot runs on a copy of its last state, whose results nobody reads.
+  // The kernel reads each lane's whole state (AoS, as Restore and the observers' theta
+  // pointers use it) and works in structure-of-arrays layout inside. A finished lane's slot
+  // runs on a copy of its last state, whose results nobody reads.
   alignas(32) V4 work[5 * m];
+  auto sample = std::make_unique<BatchSample>();
   Eigen::VectorXd frozen[kLanes];
   double* y_ptr[kLanes];
-  const double* k1_ptr[kLanes];
-  auto point = [&](int l) {
-    if (active[l]) {
-      y_ptr[l] = y[l].data();
-    } else {
-      if (frozen[l].size() == 0) frozen[l] = y[l];
-      y_ptr[l] = frozen[l].data();
-    }
-    k1_ptr[l] = k1[l].data();
-  };
-  BatchRef r_mid{}, r_end{};
+  BatchRef r_now{}, r_mid{}, r_end{};
   const double dt = opt.dt;
   const long long nsteps = static_cast<long long>(std::ceil(opt.t_end / dt - 1e-9));
   for (long long k = 0; k < nsteps && any_active(); ++k) {
     t = static_cast<double>(k) * dt;
     const double h = std::min(dt, opt.t_end - t);
+    // Every running lane has made k steps: the cap applies to all of them at once.
+    const bool advance = !(k + 1 > opt.max_steps);
+    for (int l = 0; l < kLanes; ++l) {
+      if (active[l]) {
+        y_ptr[l] = y[l].data();
+      } else {
+        if (frozen[l].size() == 0) frozen[l] = y[l];
+        y_ptr[l] = frozen[l].data();
+      }
+    }
+    EvaluateRefs(lane_loop, t, &r_now);
+    if (advance) {
+      EvaluateRefs(lane_loop, t + 0.5 * h, &r_mid);
+      EvaluateRefs(lane_loop, t + h, &r_end);
+    }
+    kernel.step(c, r_now, r_mid, r_end, h, advance, y_ptr, sample.get(), work);
     for (int l = 0; l < n; ++l) {
       if (!active[l]) continue;
-      loops[l]->Derivative(t, y[l], &k1[l]);
-      Notify(observers[static_cast<std::size_t>(l)], loops[l]->sample());
-      if (sums[l].steps + 1 > opt.max_steps) finish(l, Termination::kMaxSteps, "max_steps reached", t);
+      FillSample(*sample, l, t, y[l], inertia_from_g[l], &lane_sample[static_cast<std::size_t>(l)]);
+      Notify(observers[static_cast<std::size_t>(l)], lane_sample[static_cast<std::size_t>(l)]);
+      if (!advance) finish(l, Termination::kMaxSteps, "max_steps reached", t);
     }
-    if (!any_active()) break;
-    EvaluateRefs(lane_loop, t + 0.5 * h, &r_mid);
-    EvaluateRefs(lane_loop, t + h, &r_end);
-    for (int l = 0; l < kLanes; ++l) point(l);
-    const int diverged = step(c, r_mid, r_end, h, opt.divergence_limit, y_ptr, k1_ptr, work);
+    if (!advance) break;
+    const int diverged = kernel.store(work, opt.divergence_limit, y_ptr);
     for (int l = 0; l < n; ++l) {
       if (!active[l]) continue;
       SimulationSummary& s = sums[l];
@@ -203,10 +275,12 @@ void RunBatch(StepFn step, std::span<ClosedLoop<2>* const> loops, std::span<cons
       }
     }
   }
+  // The sample at t_end, by the loop itself (which then holds it, as after Simulate).
   t = opt.t_end;
+  Eigen::VectorXd dy(m);
   for (int l = 0; l < n; ++l) {
     if (!active[l]) continue;
-    loops[l]->Derivative(t, y[l], &k1[l]);
+    loops[l]->Derivative(t, y[l], &dy);
     ++sums[l].derivative_evaluations;
     Notify(observers[static_cast<std::size_t>(l)], loops[l]->sample());
     finish(l, Termination::kCompleted, "", t);
@@ -223,11 +297,11 @@ void Validate(std::size_t lanes, std::span<const Eigen::VectorXd> y0, std::size_
     if (y0[l].size() != sizes[l]) throw InputError("simulation: initial state has the wrong size");
 }
 
-StepFn ChooseStep(BatchVariant v) {
+Kernel ChooseKernel(BatchVariant v) {
   if (v == BatchVariant::kAvx2 && !BatchAvx2Available()) throw std::logic_error("the CPU has no AVX2");
-  if (v == BatchVariant::kBaseline) return StepBaseline;
-  if (v == BatchVariant::kAvx2) return StepAvx2;
-  return BatchAvx2Available() ? StepAvx2 : StepBaseline;
+  if (v == BatchVariant::kBaseline) return {StepBaseline, StoreBaseline};
+  if (v == BatchVariant::kAvx2) return {StepAvx2, StoreAvx2};
+  return BatchAvx2Available() ? Kernel{StepAvx2, StoreAvx2} : Kernel{StepBaseline, StoreBaseline};
 }
 
 }  // namespace
@@ -254,13 +328,13 @@ std::vector<SimulationSummary> SimulateBatchWith(BatchVariant variant, std::span
     sizes.push_back(l->state_size());
   }
   Validate(loops.size(), y0, observers.size(), y_final.size(), options, sizes.data());
-  const StepFn step = ChooseStep(variant);
+  const Kernel kernel = ChooseKernel(variant);
   std::vector<SimulationSummary> out(loops.size());
   for (std::size_t first = 0; first < loops.size(); first += kLanes) {
     const std::size_t count = std::min<std::size_t>(kLanes, loops.size() - first);
     const auto lo = loops.subspan(first, count);
     if (BatchInScope(lo, options)) {
-      RunBatch(step, lo, y0.subspan(first, count), options, observers.subspan(first, count),
+      RunBatch(kernel, lo, y0.subspan(first, count), options, observers.subspan(first, count),
                y_final.empty() ? y_final : y_final.subspan(first, count), out.data() + first);
     } else {
       for (std::size_t l = first; l < first + count; ++l)

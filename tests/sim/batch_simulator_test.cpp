@@ -33,8 +33,12 @@ class Digest final : public SampleObserver<2> {
     sum_e += s.e.sum();
     for (double v : {s.t, s.u(0), s.u(1), s.e(0), s.e(2), s.e_hat(1), s.s(0), s.s(1), s.g_hat(0), s.g_hat_raw(1),
                      s.f_hat(0), s.f_hat(1), s.robot.G(0, 1), s.robot.F(1), s.robot.d(0), s.ThetaF().sum(),
-                     s.ThetaG().sum()})
+                     s.ThetaG().sum(), s.x_r(1), s.qdd_r(0), s.x_hat(3), s.robot.M(0, 1), s.robot.M(1, 1),
+                     s.robot.c(0), s.robot.g(1), s.robot.tau_c(0), s.robot.tau_d(1), s.robot.sin_q(0),
+                     s.robot.cos_q(1), s.robot.G(1, 1)})
       hash = (hash ^ std::bit_cast<std::uint64_t>(v)) * 1099511628211ULL;
+    for (const Eigen::VectorXd* v : {&s.basis.mu, &s.basis.phi, &s.basis.psi})
+      for (Eigen::Index k = 0; k < v->size(); ++k) hash = (hash ^ std::bit_cast<std::uint64_t>((*v)[k])) * 1099511628211ULL;
     clipped += s.g_clipped + s.g_hat_clamped + s.f_projection_active;
   }
   long long samples = 0, clipped = 0;

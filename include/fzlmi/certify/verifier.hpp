@@ -52,7 +52,7 @@ class CouplingScaledArm final : public robot::BasicManipulator<2> {
   robot::UncertaintySelection uncertainty() const override { return arm_->uncertainty(); }
   void set_uncertainty(robot::UncertaintySelection s) override { arm_->set_uncertainty(s); }
   bool AsTwoLinkForm(robot::TwoLinkForm* form) const override {
-    *form = robot::TwoLinkForm{arm_.get(), scale_};
+    *form = robot::TwoLinkForm{arm_.get(), scale_, true};
     return true;
   }
   void Evaluate(const Vec& q, const Vec& qd, robot::ModelTerms<2>* t) const override;

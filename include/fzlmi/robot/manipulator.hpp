@@ -33,6 +33,7 @@ class TwoLinkArm;
 struct TwoLinkForm {
   const TwoLinkArm* arm = nullptr;
   double coupling_scale = 1.0;
+  bool inertia_from_g = false;  ///< M is Eigen's inverse of the scaled G (else the arm's M)
 };
 
 /// Every term of (1) and (2) at one (q, qd).

@@ -66,7 +66,7 @@ class TwoLinkArm final : public BasicManipulator<2> {
 
   const TwoLinkArmOptions& options() const { return options_; }
   bool AsTwoLinkForm(TwoLinkForm* form) const override {
-    *form = TwoLinkForm{this, 1.0};
+    *form = TwoLinkForm{this, 1.0, false};
     return true;
   }
 
