@@ -301,7 +301,7 @@ Kernel ChooseKernel(BatchVariant v) {
   if (v == BatchVariant::kAvx2 && !BatchAvx2Available()) throw std::logic_error("the CPU has no AVX2");
   if (v == BatchVariant::kBaseline) return {StepBaseline, StoreBaseline};
   if (v == BatchVariant::kAvx2) return {StepAvx2, StoreAvx2};
-  return BatchAvx2Available() ? Kernel{StepAvx2, StoreAvx2} : Kernel{StepBaseline, StoreBaseline};
+  return Kernel{StepAvx2, StoreAvx2};  // kAuto without AVX2 does not get here (SimulateBatchWith)
 }
 
 }  // namespace
@@ -328,12 +328,15 @@ std::vector<SimulationSummary> SimulateBatchWith(BatchVariant variant, std::span
     sizes.push_back(l->state_size());
   }
   Validate(loops.size(), y0, observers.size(), y_final.size(), options, sizes.data());
-  const Kernel kernel = ChooseKernel(variant);
+  // Without AVX2 the baseline variant (GCC's lowering of the 4-wide vectors to SSE2 pairs) is
+  // slower than the scalar path (docs/performance.md): kAuto then runs the runs one by one.
+  const bool batch = variant != BatchVariant::kAuto || BatchAvx2Available();
+  const Kernel kernel = batch ? ChooseKernel(variant) : Kernel{nullptr, nullptr};
   std::vector<SimulationSummary> out(loops.size());
   for (std::size_t first = 0; first < loops.size(); first += kLanes) {
     const std::size_t count = std::min<std::size_t>(kLanes, loops.size() - first);
     const auto lo = loops.subspan(first, count);
-    if (BatchInScope(lo, options)) {
+    if (batch && BatchInScope(lo, options)) {
       RunBatch(kernel, lo, y0.subspan(first, count), options, observers.subspan(first, count),
                y_final.empty() ? y_final : y_final.subspan(first, count), out.data() + first);
     } else {

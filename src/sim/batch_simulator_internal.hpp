@@ -9,7 +9,9 @@
 
 namespace fzlmi::sim::internal {
 
-/// Which compiled variant of the batched kernel runs (kAuto: AVX2 where the CPU has it).
+/// Which compiled variant of the batched kernel runs. kAuto (SimulateBatch): the AVX2 one where
+/// the CPU has AVX2, else no batching (Simulate per run: the baseline variant gives the same
+/// bits but is slower than the scalar path); kBaseline, kAvx2 force one (tests, benchmarks).
 enum class BatchVariant { kAuto, kBaseline, kAvx2 };
 
 /// True when the CPU runs the AVX2 variant.
