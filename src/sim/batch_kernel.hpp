@@ -324,8 +324,13 @@ FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now,
 }
 
 /// Writes work's y back to y_lanes; returns the lanes that diverged (bit l): a value not
-/// finite, or |x|, |x_hat| beyond `limit` (Simulate's probe and DivergedAfterProbe).
-FZLMI_LANES_INLINE int StoreLanes(const V4* __restrict work, double limit, double* const* y_lanes) {
+/// finite, or |x|, |x_hat| beyond `limit` (Simulate's probe and DivergedAfterProbe). The
+/// other lanes are restored first, as ClosedLoop::Restore's specialised branch does (the
+/// element-wise bound): |theta_f| in Eigen's order, scaled back onto the ball, theta_g
+/// clamped to the box; restored[l] receives Restore's return value (0 for a diverged lane).
+template <int P>
+FZLMI_LANES_INLINE int StoreLanes(const BatchLanes& c, V4* __restrict work, double limit, double* const* y_lanes,
+                                  double* restored) {
   using fzlmi::internal::Splat;
   const V4 zero = Splat(0.0), lim = Splat(limit);
   M4 bad = {0, 0, 0, 0};
@@ -334,9 +339,36 @@ FZLMI_LANES_INLINE int StoreLanes(const V4* __restrict work, double limit, doubl
     const V4 a = work[i] < zero ? -work[i] : work[i];
     bad |= a > lim;
   }
+  V4* tf = work + kBatchTf;
+  V4* tg = work + kBatchTg;
+  const V4 n2 = ReduxLanes<2 * kBatchF, P>(tf, tf);
+  V4 norm;
+  for (int l = 0; l < kLanes; ++l) norm[l] = std::sqrt(n2[l]);
+  const M4 scale_back = ~bad & (norm > c.f_M);
+  V4 worst = zero;
+  if (fzlmi::internal::Any(scale_back)) {
+    const V4 scale = c.f_M / norm;
+    for (int k = 0; k < 2 * kBatchF; ++k) tf[k] = scale_back ? tf[k] * scale : tf[k];
+    worst = scale_back ? norm - c.f_M : zero;
+  }
+  // The box: max over k of max(g_m - theta, theta - g_M), then the clamp (finite values: max
+  // and min are exact, in any order).
+  V4 box = c.g_m - tg[0];
+  for (int k = 0; k < 2 * kBatchG; ++k) {
+    const V4 lo = c.g_m - tg[k], hi = tg[k] - c.g_M;
+    const V4 e = lo > hi ? lo : hi;
+    box = e > box ? e : box;
+    const V4 up = tg[k] < c.g_m ? c.g_m : tg[k];
+    const V4 clamped = up > c.g_M ? c.g_M : up;
+    tg[k] = bad ? tg[k] : clamped;
+  }
+  const V4 result = worst > box ? worst : box;
   FromLanes(work, y_lanes);
   int mask = 0;
-  for (int l = 0; l < kLanes; ++l) mask |= bad[l] ? 1 << l : 0;
+  for (int l = 0; l < kLanes; ++l) {
+    mask |= bad[l] ? 1 << l : 0;
+    restored[l] = bad[l] ? 0.0 : result[l];
+  }
   return mask;
 }
 

@@ -24,7 +24,7 @@ constexpr int kPacket = Eigen::internal::packet_traits<double>::size;  // the sc
 
 using StepFn = void (*)(const BatchLanes&, const BatchRef&, const BatchRef&, const BatchRef&, double, bool,
                         const double* const*, BatchSample*, V4*);
-using StoreFn = int (*)(const V4*, double, double* const*);
+using StoreFn = int (*)(const BatchLanes&, V4*, double, double* const*, double*);
 
 // The two compiled variants; the kernel is always inlined into each, so each gets its
 // target's instructions (AVX2 without FMA: no contraction can change a rounding).
@@ -33,14 +33,17 @@ __attribute__((target("avx2"))) void StepAvx2(const BatchLanes& c, const BatchRe
                                               BatchSample* sample, V4* work) {
   Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
 }
-__attribute__((target("avx2"))) int StoreAvx2(const V4* work, double limit, double* const* y) {
-  return StoreLanes(work, limit, y);
+__attribute__((target("avx2"))) int StoreAvx2(const BatchLanes& c, V4* work, double limit, double* const* y,
+                                              double* restored) {
+  return StoreLanes<kPacket>(c, work, limit, y, restored);
 }
 void StepBaseline(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm, const BatchRef& re, double h,
                   bool advance, const double* const* y, BatchSample* sample, V4* work) {
   Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
 }
-int StoreBaseline(const V4* work, double limit, double* const* y) { return StoreLanes(work, limit, y); }
+int StoreBaseline(const BatchLanes& c, V4* work, double limit, double* const* y, double* restored) {
+  return StoreLanes<kPacket>(c, work, limit, y, restored);
+}
 
 struct Kernel {
   StepFn step;
@@ -228,6 +231,8 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
   Eigen::VectorXd frozen[kLanes];
   double* y_ptr[kLanes];
   BatchRef r_now{}, r_mid{}, r_end{};
+  double t_end_prev = 0.0;
+  double restored[kLanes];
   const double dt = opt.dt;
   const long long nsteps = static_cast<long long>(std::ceil(opt.t_end / dt - 1e-9));
   for (long long k = 0; k < nsteps && any_active(); ++k) {
@@ -243,10 +248,14 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
         y_ptr[l] = frozen[l].data();
       }
     }
-    EvaluateRefs(lane_loop, t, &r_now);
+    // The reference at t is the last step's at t + h when the two times are equal (often:
+    // k dt and (k - 1) dt + dt round alike); the same values, one evaluation fewer.
+    if (k == 0 || !(t == t_end_prev)) EvaluateRefs(lane_loop, t, &r_now);
+    else r_now = r_end;
     if (advance) {
       EvaluateRefs(lane_loop, t + 0.5 * h, &r_mid);
       EvaluateRefs(lane_loop, t + h, &r_end);
+      t_end_prev = t + h;
     }
     kernel.step(c, r_now, r_mid, r_end, h, advance, y_ptr, sample.get(), work);
     for (int l = 0; l < n; ++l) {
@@ -256,7 +265,7 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
       if (!advance) finish(l, Termination::kMaxSteps, "max_steps reached", t);
     }
     if (!advance) break;
-    const int diverged = kernel.store(work, opt.divergence_limit, y_ptr);
+    const int diverged = kernel.store(c, work, opt.divergence_limit, y_ptr, restored);
     for (int l = 0; l < n; ++l) {
       if (!active[l]) continue;
       SimulationSummary& s = sums[l];
@@ -268,7 +277,7 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
         finish(l, Termination::kDiverged, "state not finite or beyond divergence_limit", t + h);
         continue;
       }
-      const double v = loops[l]->Restore(&y[l]);
+      const double v = restored[l];  // ClosedLoop::Restore, done on the lanes
       if (v > 0.0) {
         ++s.restorations;
         s.max_restoration = std::max(s.max_restoration, v);

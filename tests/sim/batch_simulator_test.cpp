@@ -163,7 +163,12 @@ TEST(SimulateBatch, FourDifferentRunsEqualTheScalarPathBitForBit) {
     lanes.push_back(MakeLane(2));
     lanes.push_back(MakeLane(3, 0.25));
     const auto s = CompareWithScalar(lanes, Options(), variant);
-    for (const auto& r : s) EXPECT_EQ(r.termination, Termination::kCompleted);
+    long long restorations = 0;
+    for (const auto& r : s) {
+      EXPECT_EQ(r.termination, Termination::kCompleted);
+      restorations += r.restorations;
+    }
+    EXPECT_GT(restorations, 0);  // the batched Restore is exercised
   }
 }
 
