@@ -280,13 +280,28 @@ FZLMI_LANES_INLINE void ToLanes(const double* const* lanes, V4* __restrict out) 
     for (int j = 0; j < 4; ++j) out[i + j] = a[j];
   }
 }
-FZLMI_LANES_INLINE void FromLanes(const V4* __restrict in, double* const* lanes) {
-  for (int i = 0; i < kBatchState; i += 4) {
+/// SoA in[k][l], k < L, to lanes[l][0..L) (4 x 4 transposes, then the tail element-wise).
+template <int L>
+FZLMI_LANES_INLINE void ScatterLanes(const V4* __restrict in, double* const* lanes) {
+  int i = 0;
+  for (; i + 4 <= L; i += 4) {
     V4 a[4] = {in[i], in[i + 1], in[i + 2], in[i + 3]};
     Transpose4(a);
     for (int l = 0; l < kLanes; ++l) fzlmi::internal::Store4(lanes[l] + i, a[l]);
   }
+  for (; i < L; ++i)
+    for (int l = 0; l < kLanes; ++l) lanes[l][i] = in[i][l];
 }
+FZLMI_LANES_INLINE void FromLanes(const V4* __restrict in, double* const* lanes) {
+  ScatterLanes<kBatchState>(in, lanes);
+}
+
+/// The sample's bases into each lane's Values (mu, phi, psi arrays per lane).
+struct BasisLanes {
+  double* mu[kLanes];
+  double* phi[kLanes];
+  double* psi[kLanes];
+};
 
 /// One RK4 step of every lane, stage 1 included: y_lanes[l] (each lane's whole state, read
 /// only) to SoA, k1 = f(t, y) with the sample, then RK4's stages 2-4 and combination (Simulate's
@@ -297,7 +312,7 @@ FZLMI_LANES_INLINE void FromLanes(const V4* __restrict in, double* const* lanes)
 template <int P>
 FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now, const BatchRef& r_mid,
                                      const BatchRef& r_end, double h, bool advance, const double* const* y_lanes,
-                                     BatchSample* __restrict sample, V4* __restrict work) {
+                                     BatchSample* __restrict sample, const BasisLanes& basis, V4* __restrict work) {
   using fzlmi::internal::Splat;
   V4* __restrict y = work;
   V4* __restrict k1 = work + kBatchState;
@@ -306,6 +321,9 @@ FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now,
   V4* __restrict k = work + 4 * kBatchState;
   ToLanes(y_lanes, y);
   RhsLanes<P, true>(c, r_now, y, k1, sample);
+  ScatterLanes<12>(sample->mu, basis.mu);
+  ScatterLanes<2 * kBatchF>(sample->phi, basis.phi);
+  ScatterLanes<2 * kBatchG>(sample->psi, basis.psi);
   if (!advance) return;
   const V4 hh = Splat(0.5 * h), hv = Splat(h), h6 = Splat(h / 6.0), two = Splat(2.0);
   for (int i = 0; i < kBatchState; ++i) tmp[i] = y[i] + hh * k1[i];

@@ -23,23 +23,23 @@ namespace {
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;  // the scalar path's reductions
 
 using StepFn = void (*)(const BatchLanes&, const BatchRef&, const BatchRef&, const BatchRef&, double, bool,
-                        const double* const*, BatchSample*, V4*);
+                        const double* const*, BatchSample*, const BasisLanes&, V4*);
 using StoreFn = int (*)(const BatchLanes&, V4*, double, double* const*, double*);
 
 // The two compiled variants; the kernel is always inlined into each, so each gets its
 // target's instructions (AVX2 without FMA: no contraction can change a rounding).
 __attribute__((target("avx2"))) void StepAvx2(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm,
                                               const BatchRef& re, double h, bool advance, const double* const* y,
-                                              BatchSample* sample, V4* work) {
-  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
+                                              BatchSample* sample, const BasisLanes& basis, V4* work) {
+  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, basis, work);
 }
 __attribute__((target("avx2"))) int StoreAvx2(const BatchLanes& c, V4* work, double limit, double* const* y,
                                               double* restored) {
   return StoreLanes<kPacket>(c, work, limit, y, restored);
 }
 void StepBaseline(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm, const BatchRef& re, double h,
-                  bool advance, const double* const* y, BatchSample* sample, V4* work) {
-  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, work);
+                  bool advance, const double* const* y, BatchSample* sample, const BasisLanes& basis, V4* work) {
+  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, basis, work);
 }
 int StoreBaseline(const BatchLanes& c, V4* work, double limit, double* const* y, double* restored) {
   return StoreLanes<kPacket>(c, work, limit, y, restored);
@@ -145,12 +145,7 @@ void FillSample(const BatchSample& b, int l, double t, const Eigen::VectorXd& y,
   }
   s->theta_f = yp + kBatchTf;
   s->theta_g = yp + kBatchTg;
-  double* mu = s->basis.mu.data();
-  double* phi = s->basis.phi.data();
-  double* psi = s->basis.psi.data();
-  for (int k = 0; k < 12; ++k) mu[k] = b.mu[k][l];
-  for (int k = 0; k < 2 * kBatchF; ++k) phi[k] = b.phi[k][l];
-  for (int k = 0; k < 2 * kBatchG; ++k) psi[k] = b.psi[k][l];
+  // (basis: written by the kernel, BasisLanes)
   auto& r = s->robot;
   for (int i = 0; i < 2; ++i) {
     for (int j = 0; j < 2; ++j) r.G(i, j) = b.G[2 * i + j][l];
@@ -228,6 +223,13 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
   // runs on a copy of its last state, whose results nobody reads.
   alignas(32) V4 work[5 * m];
   auto sample = std::make_unique<BatchSample>();
+  BasisLanes basis;
+  for (int l = 0; l < kLanes; ++l) {
+    auto& v = lane_sample[static_cast<std::size_t>(l)].basis;
+    basis.mu[l] = v.mu.data();
+    basis.phi[l] = v.phi.data();
+    basis.psi[l] = v.psi.data();
+  }
   Eigen::VectorXd frozen[kLanes];
   double* y_ptr[kLanes];
   BatchRef r_now{}, r_mid{}, r_end{};
@@ -257,7 +259,7 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
       EvaluateRefs(lane_loop, t + h, &r_end);
       t_end_prev = t + h;
     }
-    kernel.step(c, r_now, r_mid, r_end, h, advance, y_ptr, sample.get(), work);
+    kernel.step(c, r_now, r_mid, r_end, h, advance, y_ptr, sample.get(), basis, work);
     for (int l = 0; l < n; ++l) {
       if (!active[l]) continue;
       FillSample(*sample, l, t, y[l], inertia_from_g[l], &lane_sample[static_cast<std::size_t>(l)]);
