@@ -111,6 +111,29 @@ TEST(Campaign, ProgressIsReportedAndEndsAtTheTotal) {
   for (size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k].done, seen[k - 1].done);
 }
 
+TEST(Campaign, GroupsAreFixedByIndexAndProgressCountsIndices) {
+  for (int jobs : {1, 2, 3}) {
+    std::vector<std::atomic<int>> hits(10);
+    std::vector<std::pair<int, int>> groups(3, {-1, -1});
+    RunnerOptions o;
+    o.jobs = jobs;
+    o.progress_interval = 0.001;
+    int last_done = -1;
+    o.progress = [&](const CampaignProgress& p) { last_done = p.done; };
+    RunGrouped(10, 4, o, [&](int first, int n) {
+      groups[static_cast<size_t>(first / 4)] = {first, n};
+      for (int i = first; i < first + n; ++i) hits[static_cast<size_t>(i)].fetch_add(1);
+    });
+    for (auto& h : hits) EXPECT_EQ(h.load(), 1) << "jobs " << jobs;
+    EXPECT_EQ(groups[0], std::make_pair(0, 4));
+    EXPECT_EQ(groups[1], std::make_pair(4, 4));
+    EXPECT_EQ(groups[2], std::make_pair(8, 2));  // the last group holds the rest
+    EXPECT_EQ(last_done, 10);
+  }
+  RunnerOptions o;
+  EXPECT_THROW(RunGrouped(10, 0, o, [](int, int) {}), InputError);
+}
+
 TEST(Campaign, InvalidOptionsAreInputErrors) {
   RunnerOptions o;
   o.jobs = -1;

@@ -20,7 +20,9 @@ namespace fzlmi::sim {
 
 /// Integrates every loops[i] from y0[i] with the same options, observers[i] seeing run i's
 /// samples, as Simulate(*loops[i], y0[i], options, observers[i], &y_final[i]) would (y_final
-/// may be empty). Throws InputError as Simulate does, before any run starts.
+/// may be empty). Throws InputError as Simulate does, before any run starts. After a completed
+/// run, loops[i]->sample() holds the sample at t_end as after Simulate; after a run that
+/// stopped early it is unspecified (the batched stages do not write it).
 template <int N>
 std::vector<SimulationSummary> SimulateBatch(std::span<ClosedLoop<N>* const> loops, std::span<const Eigen::VectorXd> y0,
                                              const SimulationOptions& options,
