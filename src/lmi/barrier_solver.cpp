@@ -66,6 +66,7 @@ bool BarrierSolverOptions::IsValid(std::string* error) const {
   if (!(step_fraction > 0.0 && step_fraction < 1.0)) return fail("step_fraction must be in (0, 1)");
   if (num_threads < 0 || num_threads > 256) return fail("num_threads must be in [0, 256]");
   if (sparse_min_vars < 0) return fail("sparse_min_vars must be >= 0");
+  if (direction_refinement_steps < 0 || direction_refinement_steps > 10) return fail("direction_refinement_steps must be in [0, 10]");
   if (!(sparse_max_density >= 0.0 && sparse_max_density <= 1.0)) return fail("sparse_max_density must be in [0, 1]");
   if (block_generation_min_blocks < 1) return fail("block_generation_min_blocks must be >= 1");
   if (block_generation_keep_group < 0) return fail("block_generation_keep_group must be >= 0");

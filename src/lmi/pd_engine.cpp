@@ -161,6 +161,134 @@ void PdEngine::ProjectDualDirection() {
   });
 }
 
+// ge_ = r - A(dY): how far the computed direction is from the dual Newton equation
+// <F_i, dY> = r_i. Returns ||ge_||.
+double PdEngine::DirectionDualError() {
+  const int K = chunks_.count();
+  const int m = L.m;
+  std::fill(vec_partial_.begin(), vec_partial_.end(), 0.0);
+  ParallelFor(K, threads_, [&](int k, int) {
+    double* out = &vec_partial_[std::size_t(k) * m];
+    for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
+      const LayoutBlock& blk = L.blocks[b];
+      const std::size_t st = blk.Stride();
+      const int* v = &L.vars[blk.var_begin];
+      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += Dot(&L.coef[blk.coef + std::size_t(j) * st], &dY_[blk.mat], st);
+    }
+  });
+  ge_ = r_;
+  for (int k = 0; k < K; ++k) {
+    for (int i = 0; i < m; ++i) ge_[i] -= vec_partial_[std::size_t(k) * m + i];
+  }
+  for (int i : L.unused_vars) ge_[i] = 0.0;
+  return ge_.norm();
+}
+
+// Iterative refinement of the Newton direction against the operator itself, not against
+// the assembled Schur matrix: dY(dx) is affine in dx with A(dY(dx)) = A(W) - M_true dx, so
+// e = r - A(dY) = M_true dx - rhs is the residual of the true Newton system, evaluated
+// from the very products that make the direction. dx -= M^-1 e (the same factor) and the
+// directions are rebuilt; a step that does not reduce ||e|| is undone.
+int PdEngine::RefineDirection(double sigma_mu, bool corrector, double* err_before, double* err_after) {
+  double err = DirectionDualError();
+  *err_before = err;
+  int steps = 0;
+  const double floor = 1e-3 * opt.feasibility_tolerance * (1.0 + L.c_norm);
+  while (steps < opt.direction_refinement_steps && err > floor) {
+    dx_save_ = dx_;
+    schur_.Solve(ge_, &gw_);
+    dx_ -= gw_;
+    for (int i : L.unused_vars) dx_[i] = 0.0;
+    Directions(sigma_mu, corrector);
+    const double e2 = DirectionDualError();
+    if (!(e2 < err)) {  // no gain: undo and stop
+      dx_ = dx_save_;
+      Directions(sigma_mu, corrector);
+      DirectionDualError();
+      break;
+    }
+    ++steps;
+    const bool slow = !(e2 < 0.9 * err);
+    err = e2;
+    if (slow) break;
+  }
+  *err_after = err;
+  return steps;
+}
+
+// The Schur factor without forming M: M = H^T H with H the stack of every block's
+// vec(H_j) = vec(LZ^-1 F_j LY) (column j of H belongs to variable j), so the upper factor R
+// of a Householder QR of H is a Cholesky factor of M computed from H, whose condition is
+// the square root of M's (Golub, Van Loan, "Matrix Computations", 4th ed., sec. 5.3:
+// QR versus the normal equations). Near the optimum of a degenerate problem cond(M)
+// exceeds 1/eps, the assembled M is no longer numerically positive definite and its
+// Cholesky fails; R from H still is a factor of a matrix within eps ||H||^2 of M in the
+// backward sense, and the refinement against the operator (RefineDirection) converges at
+// the rate eps cond(H) instead of eps cond(M). Rows are accumulated in a buffer and folded
+// into R by QR of [R; rows] (a sequential, deterministic order). Used only when the
+// Cholesky of the assembled M fails (dense path); costs about twice the assembly.
+bool PdEngine::FactorSchurByQr() {
+  const int m = L.m;
+  if (m == 0) return false;
+  std::size_t rows = L.unused_vars.size();
+  for (const LayoutBlock& blk : L.blocks) {
+    if (blk.num_vars > 0) rows += blk.Stride();
+  }
+  const std::size_t cap = std::max<std::size_t>(
+      std::max<std::size_t>(L.max_size * std::size_t(L.max_size), 1),
+      std::min<std::size_t>(rows, std::max<std::size_t>(std::size_t(m), (std::size_t(8) << 20) / std::size_t(m))));
+  if (qr_buf_.rows() != Eigen::Index(m + cap) || qr_buf_.cols() != m) qr_buf_.resize(Eigen::Index(m + cap), m);
+  qr_buf_.setZero();
+  Eigen::Index fill = 0;
+  auto flush = [&]() {
+    if (fill == 0) return;
+    qr_.compute(qr_buf_.topRows(m + fill));
+    const Eigen::MatrixXd& f = qr_.matrixQR();
+    qr_buf_.topRows(m).setZero();
+    const Eigen::Index k = std::min<Eigen::Index>(m, m + fill);
+    qr_buf_.topRows(k).triangularView<Eigen::Upper>() = f.topRows(k).triangularView<Eigen::Upper>();
+    qr_buf_.middleRows(m, fill).setZero();
+    fill = 0;
+  };
+  Workspace& w = ws_[0];
+  for (std::size_t bi = 0; bi < L.blocks.size(); ++bi) {
+    const LayoutBlock& blk = L.blocks[bi];
+    const int n = blk.size;
+    const std::size_t st = blk.Stride();
+    const int nvars = blk.num_vars;
+    if (nvars == 0) continue;
+    const double* z = &Z[blk.mat];
+    const double* y = &Y[blk.mat];
+    MatMap H(w.h.data(), Eigen::Index(st), nvars);
+    if (blk.diagonal) {
+      for (int j = 0; j < nvars; ++j) {
+        const double* f = &L.coef[blk.coef + std::size_t(j) * st];
+        for (int i = 0; i < n; ++i) H(i, j) = f[i] * std::sqrt(y[i] / z[i]);
+      }
+    } else {
+      const bool good = DispatchSize(n, [&](auto tag) {
+        using Kn = DenseKernels<decltype(tag)::value>;
+        return Kn::Factor(z, y, &LZ_[blk.mat], &LY_[blk.mat], &Zi_[blk.mat], &LI_[blk.mat], &L.coef[blk.coef], nvars,
+                          w.h.data(), w.g.data(), w.t1.data(), w.t2.data(), n, false, 1.0);
+      });
+      if (!good) return false;
+    }
+    if (fill + Eigen::Index(st) > Eigen::Index(cap)) flush();
+    const int* v = &L.vars[blk.var_begin];
+    for (int j = 0; j < nvars; ++j) {
+      for (std::size_t e = 0; e < st; ++e) qr_buf_(m + fill + Eigen::Index(e), v[j]) = H(Eigen::Index(e), j);
+    }
+    fill += Eigen::Index(st);
+  }
+  for (int i : L.unused_vars) {
+    if (fill + 1 > Eigen::Index(cap)) flush();
+    qr_buf_(m + fill, i) = 1.0;
+    ++fill;
+  }
+  flush();
+  return schur_.SetUpperFactor(qr_buf_.topRows(m));
+}
+
 // R = F(x) - Z, A(Y), and the scalar measures of the iterate.
 void PdEngine::Measure() {
   const int K = chunks_.count();
@@ -601,20 +729,49 @@ PdOutcome PdEngine::RunPrimalDual() {
     out.schur_s += Since(t0);
     t0 = Clock::now();
     bool reg = false;
-    if (!schur_.Factor(&reg)) {
-      out.factor_s += Since(t0);
-      return end_unconverged(SolverStatus::kNumericalFailure, "the Schur complement could not be factorised", it);
-    }
+    const bool factored = schur_.Factor(&reg);
     out.factor_s += Since(t0);
     t0 = Clock::now();
     Rhs(0.0, false, r_);
     out.schur_s += Since(t0);
     t0 = Clock::now();
-    schur_.Solve(rhs_, &dx_);
+    double pe0 = kInf, pe1 = kInf;
+    if (factored) {
+      schur_.Solve(rhs_, &dx_);
+      for (int i : L.unused_vars) dx_[i] = 0.0;
+      Directions(0.0, false);
+      RefineDirection(0.0, false, &pe0, &pe1);
+    }
+    // M not numerically positive definite (its Cholesky failed and a shifted M or an LDLT
+    // stood in), or a direction that even refined misses <F_i, dY> = r_i by more than a
+    // tenth of the tolerance: try the factor from the QR of the stacked H, and keep the
+    // direction whose error against the operator is smaller (docs/lmi-solver.md).
+    const double dir_tol = 0.1 * opt.feasibility_tolerance * (1.0 + L.c_norm);
+    if (!schur_.sparse() && opt.schur_qr_fallback && (!factored || reg || pe1 > dir_tol)) {
+      dx_alt_ = dx_;
+      if (FactorSchurByQr()) {
+        double q0 = 0.0, q1 = 0.0;
+        schur_.Solve(rhs_, &dx_);
+        for (int i : L.unused_vars) dx_[i] = 0.0;
+        Directions(0.0, false);
+        RefineDirection(0.0, false, &q0, &q1);
+        if (q1 < pe1) {
+          pe0 = q0;
+          pe1 = q1;
+          ++out.qr_factorisations;
+        } else {
+          schur_.RestorePreviousFactor();
+          dx_ = dx_alt_;
+          Directions(0.0, false);
+        }
+      }
+    }
+    if (!(pe1 < kInf)) {
+      out.factor_s += Since(t0);
+      return end_unconverged(SolverStatus::kNumericalFailure, "the Schur complement could not be factorised", it);
+    }
     out.factor_s += Since(t0);
     t0 = Clock::now();
-    for (int i : L.unused_vars) dx_[i] = 0.0;
-    Directions(0.0, false);
     if (opt.project_dual_direction && dres_ <= 1e-6) ProjectDualDirection();
     double apm, adm;
     StepMaxima(1.0, 1.0, &apm, &adm);
@@ -650,6 +807,8 @@ PdOutcome PdEngine::RunPrimalDual() {
     out.factor_s += Since(t0);
     t0 = Clock::now();
     Directions(sigma * mu, true);
+    double ce0 = 0.0, ce1 = 0.0;
+    const int csteps = RefineDirection(sigma * mu, true, &ce0, &ce1);
     if (opt.project_dual_direction && dres_ <= 1e-6) ProjectDualDirection();
     // Step fraction towards the boundary: SDPT3's 0.9 + 0.09 min(steps), capped by
     // step_fraction's complement so that a user can ask for more caution.
@@ -661,6 +820,11 @@ PdOutcome PdEngine::RunPrimalDual() {
     last_ap = ap;
     last_ad = ad;
     last_sigma = sigma;
+    if (opt.verbose) {
+      const double sc = 1.0 + L.c_norm;
+      std::fprintf(stderr, "        schur %d pivot ratio %.2e  dir err pred %.2e -> %.2e  corr %.2e -> %.2e (%d)\n",
+                   schur_.FactorKind(), schur_.PivotRatio(), pe0 / sc, pe1 / sc, ce0 / sc, ce1 / sc, csteps);
+    }
     x += ap * dx_;
     for (std::size_t e = 0; e < L.total_mat; ++e) {
       Z[e] += ap * dZ_[e];

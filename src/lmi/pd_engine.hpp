@@ -5,6 +5,7 @@
 /// iteration and the damped-Newton barrier iteration.
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <algorithm>
 #include <thread>
 #include <string>
@@ -53,6 +54,7 @@ struct PdOutcome {
   int iterations = 0;
   double pobj = 0, dobj = 0, relgap = 0, pres = 0, dres = 0;
   double schur_s = 0, factor_s = 0, line_s = 0;
+  int qr_factorisations = 0;  ///< iterations whose Schur factor came from the QR of H
   bool sparse = false;
 };
 
@@ -91,6 +93,9 @@ class PdEngine {
   void StepMaxima(double cap_p, double cap_d, double* ap, double* ad);
   void DirectionDots(double* dzy, double* zdy, double* dzdy);
   void ProjectDualDirection();
+  double DirectionDualError();
+  bool FactorSchurByQr();
+  int RefineDirection(double sigma_mu, bool corrector, double* err_before, double* err_after);
   bool DefiniteAfterStep(int side, double a);
   void AssembleGram();
 
@@ -109,7 +114,9 @@ class PdEngine {
   std::vector<double> mp_, md_;
   // Block state.
   std::vector<double> R_, LZ_, LY_, Zi_, LI_, dZ_, dY_, C_;  // LI_ = LZ^-1 (dense blocks)
-  Eigen::VectorXd AY_, rhs_, dx_, r_;
+  Eigen::VectorXd AY_, rhs_, dx_, r_, dx_save_, dx_alt_;
+  Eigen::MatrixXd qr_buf_;  // [R; rows of H] for FactorSchurByQr
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
   // Measures of the current iterate (scaled problem).
   double pobj_ = 0, dobj_ = 0, zy_ = 0, pres_ = 0, dres_ = 0, ray_res_ = 0, ay_norm_ = 0;
 };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "fzlmi/core/error.hpp"
 
@@ -136,6 +137,7 @@ bool SchurSystem::Factor(bool* regularised) {
     double maxd = 0.0;
     for (int i = 0; i < m_; ++i) maxd = std::max(maxd, dense_(i, i));
     use_ldlt_ = false;
+    kind_ = 0;
     llt_.compute(dense_);
     if (llt_.info() == Eigen::Success) return true;
     *regularised = true;
@@ -146,6 +148,7 @@ bool SchurSystem::Factor(bool* regularised) {
       for (int i = 0; i < m_; ++i) dense_(i, i) = saved_diag_[i] + shift * std::max(maxd, 1e-300);
       llt_.compute(dense_);
       if (llt_.info() == Eigen::Success) {
+        kind_ = 1;
         ok = true;
         break;
       }
@@ -154,6 +157,7 @@ bool SchurSystem::Factor(bool* regularised) {
       for (int i = 0; i < m_; ++i) dense_(i, i) = saved_diag_[i];
       ldlt_.compute(dense_);
       use_ldlt_ = true;
+      kind_ = 2;
       return ldlt_.info() == Eigen::Success;
     }
     for (int i = 0; i < m_; ++i) dense_(i, i) = saved_diag_[i];
@@ -174,7 +178,38 @@ bool SchurSystem::Factor(bool* regularised) {
   return false;
 }
 
+double SchurSystem::PivotRatio() const {
+  if (!sparse_ && kind_ == 3 && m_ > 0) {
+    const auto d = upper_.diagonal().cwiseAbs();
+    const double r = d.maxCoeff() / d.minCoeff();
+    return r * r;
+  }
+  if (sparse_ || use_ldlt_ || m_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  const auto d = llt_.matrixLLT().diagonal();
+  const double r = d.maxCoeff() / d.minCoeff();
+  return r * r;
+}
+
+bool SchurSystem::SetUpperFactor(const Eigen::Ref<const Eigen::MatrixXd>& r) {
+  if (sparse_ || r.rows() != m_ || r.cols() != m_) return false;
+  for (int i = 0; i < m_; ++i) {
+    if (!std::isfinite(r(i, i)) || r(i, i) == 0.0) return false;
+  }
+  if (upper_.rows() != m_) upper_.resize(m_, m_);
+  upper_ = r;
+  if (kind_ != 3) prev_kind_ = kind_;
+  kind_ = 3;
+  use_ldlt_ = false;
+  return true;
+}
+
 void SchurSystem::Solve(const Eigen::VectorXd& rhs, Eigen::VectorXd* x) {
+  if (!sparse_ && kind_ == 3) {
+    *x = rhs;
+    upper_.triangularView<Eigen::Upper>().transpose().solveInPlace(*x);
+    upper_.triangularView<Eigen::Upper>().solveInPlace(*x);
+    return;
+  }
   if (!sparse_) {
     auto solve = [&](Eigen::VectorXd* v) {
       if (use_ldlt_) {

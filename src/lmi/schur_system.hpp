@@ -48,6 +48,18 @@ class SchurSystem {
   bool Factor(bool* regularised);
   /// Solves with the last factorisation.
   void Solve(const Eigen::VectorXd& rhs, Eigen::VectorXd* x);
+  /// (max / min pivot of the last Cholesky factor)^2, a cheap lower bound on cond(M)
+  /// (dense LLT only; NaN otherwise).
+  double PivotRatio() const;
+  /// Dense only: use R^T R as the factor of M (R upper triangular, m x m, e.g. from a QR
+  /// of a matrix H with M = H^T H). Solve() then refines against nothing (the caller
+  /// refines against the operator). False if R has a zero or non-finite pivot.
+  bool SetUpperFactor(const Eigen::Ref<const Eigen::MatrixXd>& r);
+  /// Back to the factorisation Factor() computed (after SetUpperFactor).
+  void RestorePreviousFactor() { kind_ = prev_kind_; use_ldlt_ = kind_ == 2; }
+  /// How the last dense factorisation was obtained: 0 LLT, 1 LLT of a shifted M, 2 LDLT,
+  /// 3 SetUpperFactor.
+  int FactorKind() const { return kind_; }
 
  private:
   struct Cholmod;
@@ -66,8 +78,10 @@ class SchurSystem {
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   bool use_ldlt_ = false;
+  int kind_ = 0, prev_kind_ = 0;
   std::vector<double> saved_diag_;
   Eigen::VectorXd refine_;
+  Eigen::MatrixXd upper_;
 };
 
 /// The lower-triangle density of the Schur pattern, without building it.

@@ -113,6 +113,16 @@ struct BarrierSolverOptions {
   /// step to a few per cent: off by default (with it, SDPLIB control4 stalls at relative gap
   /// 2e-6 in 72 iterations, without it reaches 1.5e-7 in 26; docs/sdp.md, SDPLIB).
   bool project_dual_direction = false;
+  /// Iterative refinement of each Newton direction against the dual Newton equation
+  /// <F_i, dY> = r_i evaluated from the computed dY (at most this many extra solves with
+  /// the same Schur factor per direction; 0: off). Near the optimum the Schur matrix is
+  /// ill-conditioned and a direction solved only against the assembled matrix leaves a
+  /// dual residual no step removes (docs/lmi-solver.md, "Why SDPLIB stalled").
+  int direction_refinement_steps = 8;
+  /// When the Cholesky of the assembled Schur matrix M fails (dense path), factor M from
+  /// a Householder QR of the stacked per-block factors H (M = H^T H, cond(H) = sqrt(cond M))
+  /// instead of shifting M's diagonal (docs/lmi-solver.md, "Why SDPLIB stalled").
+  bool schur_qr_fallback = true;
   /// kMaxDet: indices of the blocks whose log det is in the objective.
   std::vector<int> logdet_blocks;
 
