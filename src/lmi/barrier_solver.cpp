@@ -172,6 +172,7 @@ std::string BarrierSolverSummary::FullReport() const {
      << "  primal residual    " << primal_residual << "\n"
      << "  dual residual      " << dual_residual << "\n"
      << "  iterations         " << iterations << "\n"
+     << "  Schur QR factors   " << schur_qr_iterations << "\n"
      << "  time setup     [s] " << setup_s << "\n"
      << "  time Schur     [s] " << schur_s << "\n"
      << "  time factorise [s] " << factor_s << "\n"
@@ -289,6 +290,7 @@ BarrierSolverResult SolveWhole(const SdpProblem& problem, SolveMode mode, const 
   s.status = out.status;
   s.message = out.message;
   s.iterations = out.iterations;
+  s.schur_qr_iterations = out.qr_factorisations;
   s.schur_s = out.schur_s;
   s.factor_s = out.factor_s;
   s.line_search_s = out.line_s;

@@ -222,6 +222,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
   BarrierSolverSummary acc;  // work summed over the rounds
   auto accumulate = [&](const BarrierSolverSummary& s) {
     acc.iterations += s.iterations;
+    acc.schur_qr_iterations += s.schur_qr_iterations;
     acc.setup_s += s.setup_s;
     acc.schur_s += s.schur_s;
     acc.factor_s += s.factor_s;
@@ -230,6 +231,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
   // The whole run's counters and times, over every relaxation solved.
   auto report_totals = [&](BarrierSolverSummary* s) {
     s->iterations = acc.iterations;
+    s->schur_qr_iterations = acc.schur_qr_iterations;
     s->setup_s = acc.setup_s;
     s->schur_s = acc.schur_s;
     s->factor_s = acc.factor_s;

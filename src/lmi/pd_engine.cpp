@@ -743,11 +743,11 @@ PdOutcome PdEngine::RunPrimalDual() {
       RefineDirection(0.0, false, &pe0, &pe1);
     }
     // M not numerically positive definite (its Cholesky failed and a shifted M or an LDLT
-    // stood in), or a direction that even refined misses <F_i, dY> = r_i by more than a
-    // tenth of the tolerance: try the factor from the QR of the stacked H, and keep the
-    // direction whose error against the operator is smaller (docs/lmi-solver.md).
-    const double dir_tol = 0.1 * opt.feasibility_tolerance * (1.0 + L.c_norm);
-    if (!schur_.sparse() && opt.schur_qr_fallback && (!factored || reg || pe1 > dir_tol)) {
+    // stood in): try the factor from the QR of the stacked H, and keep the direction whose
+    // error against the operator, ||r - A(dY)||, is smaller (docs/lmi-solver.md). Also
+    // triggering on a large error of an unshifted LLT's direction was measured: no better
+    // on SDPLIB (control5 then stalls at relative gap 1.0e-8).
+    if (!schur_.sparse() && opt.schur_qr_fallback && (!factored || reg)) {
       dx_alt_ = dx_;
       if (FactorSchurByQr()) {
         double q0 = 0.0, q1 = 0.0;

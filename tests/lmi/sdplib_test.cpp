@@ -2,6 +2,8 @@
 // infeasible problems: published optima to their digits, honest statuses, verified
 // certificates (see sdplib_cases.hpp). The problems marked `true` last are the current
 // solver's known shortfalls (it stalls short of its tolerance, with the published digits).
+#include "fzlmi/lmi/barrier_solver.hpp"
+#include "fzlmi/lmi/sdpa_io.hpp"
 #include "lmi/sdplib_cases.hpp"
 
 namespace fzlmi::testing {
@@ -42,14 +44,13 @@ INSTANTIATE_TEST_SUITE_P(
                       SdplibCase{"truss3", K::kOptimum, "-9.109996e+00", false},
                       SdplibCase{"truss4", K::kOptimum, "-9.009996e+00", false},
                       SdplibCase{"truss6", K::kOptimum, "-9.01001e+02", false, true},
-                      SdplibCase{"truss7", K::kOptimum, "-9.00001e+02", false, true},
-                      // control4: the best iterate has the published digits at relative gap
-                      // 1.5e-7; neither peer reaches 1e-8 on this file either: CSDP 6.2 ends
-                      // "Partial Success: SDP solved with reduced accuracy" (stuck at edge of
-                      // primal feasibility, 24 iterations), SDPA 7 ends pFEAS with relative gap
-                      // 1.8e-7 (37 iterations), measured 2026-12-15 on ../shared/sdplib.
-                      SdplibCase{"control4", K::kOptimum, "1.979423e+01", false, true},
-                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false, true},
+                      // truss7, control4, control5: optimal at the default tolerances since the
+                      // Schur factor from the QR of H stands in when the Cholesky of M fails
+                      // (before: optimal_inaccurate / numerical_failure at relative gap
+                      // 2e-8..4e-6; CSDP 6.2 ends control4 "Partial Success", SDPA 7 pFEAS).
+                      SdplibCase{"truss7", K::kOptimum, "-9.00001e+02", false},
+                      SdplibCase{"control4", K::kOptimum, "1.979423e+01", false},
+                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false},
                       SdplibCase{"truss5", K::kOptimum, "-1.326357e+02", false},
                       SdplibCase{"truss8", K::kOptimum, "-1.331146e+02", false}),
     SdplibCaseName);
@@ -59,6 +60,24 @@ TEST(SdplibDigits, LastDigitUnit) {
   EXPECT_DOUBLE_EQ(LastDigitUnit("2e-1"), 1e-1);
   EXPECT_DOUBLE_EQ(LastDigitUnit("-9.01001e+02"), 1e-3);
   EXPECT_DOUBLE_EQ(LastDigitUnit("8.300000e+00"), 1e-6);
+}
+
+// The mechanism that solves control4: without the QR fallback (and without refining the
+// directions against the operator) the same solve stalls short of the tolerances.
+TEST(SdplibSchurFallback, Control4NeedsTheQrFactor) {
+  namespace fs = std::filesystem;
+  const fs::path f = fs::path(FZLMI_SHARED_DIR) / "sdplib" / "control4.dat-s";
+  if (!fs::exists(f)) GTEST_SKIP() << "no " << f;
+  const lmi::SdpProblem p = lmi::ReadSdpaFile(f);
+  const auto with = lmi::BarrierSolver().Solve(p, lmi::SolveMode::kMinimiseObjective);
+  EXPECT_EQ(with.summary.status, lmi::SolverStatus::kOptimal) << with.summary.FullReport();
+  EXPECT_GT(with.summary.schur_qr_iterations, 0);
+  lmi::BarrierSolverOptions o;
+  o.schur_qr_fallback = false;
+  o.direction_refinement_steps = 0;
+  const auto without = lmi::BarrierSolver(o).Solve(p, lmi::SolveMode::kMinimiseObjective);
+  EXPECT_NE(without.summary.status, lmi::SolverStatus::kOptimal) << without.summary.FullReport();
+  EXPECT_EQ(without.summary.schur_qr_iterations, 0);
 }
 
 }  // namespace

@@ -179,6 +179,9 @@ struct BarrierSolverSummary {
   double dual_residual = 0.0;     ///< ||c - A(Y)|| / (1 + ||c||), scaled
   /// Interior-point iterations, summed over every solve (relaxations and a fallback).
   int iterations = 0;
+  /// Iterations whose Schur factor came from the QR of the stacked block factors (the
+  /// Cholesky of the assembled M failed; schur_qr_fallback), summed like iterations.
+  int schur_qr_iterations = 0;
   int num_vars = 0;
   int num_blocks = 0;
   bool sparse_schur = false;  ///< CHOLMOD was used
