@@ -171,9 +171,8 @@ double PdEngine::DirectionDualError() {
     double* out = &vec_partial_[std::size_t(k) * m];
     for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
       const LayoutBlock& blk = L.blocks[b];
-      const std::size_t st = blk.Stride();
       const int* v = &L.vars[blk.var_begin];
-      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += Dot(&L.coef[blk.coef + std::size_t(j) * st], &dY_[blk.mat], st);
+      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += CoefDot(L, blk, j, &dY_[blk.mat]);
     }
   });
   ge_ = r_;
@@ -259,17 +258,30 @@ bool PdEngine::FactorSchurByQr() {
     if (nvars == 0) continue;
     const double* z = &Z[blk.mat];
     const double* y = &Y[blk.mat];
-    MatMap H(w.h.data(), Eigen::Index(st), nvars);
+    // Own buffers: the shared workspace's H is sized by the dense-storage blocks only, and
+    // a block stored as entry lists (sparse coefficients) is expanded here, F_j by F_j.
+    if (qr_h_.size() < st * std::size_t(nvars)) qr_h_.resize(st * std::size_t(nvars));
+    if (qr_g_.size() < std::size_t(nvars) * std::size_t(nvars)) qr_g_.resize(std::size_t(nvars) * std::size_t(nvars));
+    const double* coef = nullptr;
+    if (blk.sparse) {
+      if (qr_f_.size() < st * std::size_t(nvars)) qr_f_.resize(st * std::size_t(nvars));
+      std::fill(qr_f_.begin(), qr_f_.begin() + std::ptrdiff_t(st * std::size_t(nvars)), 0.0);
+      for (int j = 0; j < nvars; ++j) CoefAxpy(L, blk, j, 1.0, &qr_f_[std::size_t(j) * st]);
+      coef = qr_f_.data();
+    } else {
+      coef = &L.coef[blk.coef];
+    }
+    MatMap H(qr_h_.data(), Eigen::Index(st), nvars);
     if (blk.diagonal) {
       for (int j = 0; j < nvars; ++j) {
-        const double* f = &L.coef[blk.coef + std::size_t(j) * st];
+        const double* f = coef + std::size_t(j) * st;
         for (int i = 0; i < n; ++i) H(i, j) = f[i] * std::sqrt(y[i] / z[i]);
       }
     } else {
       const bool good = DispatchSize(n, [&](auto tag) {
         using Kn = DenseKernels<decltype(tag)::value>;
-        return Kn::Factor(z, y, &LZ_[blk.mat], &LY_[blk.mat], &Zi_[blk.mat], &LI_[blk.mat], &L.coef[blk.coef], nvars,
-                          w.h.data(), w.g.data(), w.t1.data(), w.t2.data(), n, false, 1.0);
+        return Kn::Factor(z, y, &LZ_[blk.mat], &LY_[blk.mat], &Zi_[blk.mat], &LI_[blk.mat], coef, nvars, qr_h_.data(),
+                          qr_g_.data(), w.t1.data(), w.t2.data(), n, false, 1.0);
       });
       if (!good) return false;
     }

@@ -117,6 +117,7 @@ class PdEngine {
   Eigen::VectorXd AY_, rhs_, dx_, r_, dx_save_, dx_alt_;
   Eigen::MatrixXd qr_buf_;  // [R; rows of H] for FactorSchurByQr
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+  std::vector<double> qr_h_, qr_g_, qr_f_;  // FactorSchurByQr's per-block H, Gram, expanded F_j
   // Measures of the current iterate (scaled problem).
   double pobj_ = 0, dobj_ = 0, zy_ = 0, pres_ = 0, dres_ = 0, ray_res_ = 0, ay_norm_ = 0;
 };

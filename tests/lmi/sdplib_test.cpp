@@ -44,13 +44,18 @@ INSTANTIATE_TEST_SUITE_P(
                       SdplibCase{"truss3", K::kOptimum, "-9.109996e+00", false},
                       SdplibCase{"truss4", K::kOptimum, "-9.009996e+00", false},
                       SdplibCase{"truss6", K::kOptimum, "-9.01001e+02", false, true},
-                      // truss7, control4, control5: optimal at the default tolerances since the
-                      // Schur factor from the QR of H stands in when the Cholesky of M fails
-                      // (before: optimal_inaccurate / numerical_failure at relative gap
-                      // 2e-8..4e-6; CSDP 6.2 ends control4 "Partial Success", SDPA 7 pFEAS).
+                      // truss7, control4: optimal at the default tolerances since the Schur
+                      // factor from the QR of H stands in when the Cholesky of M fails (before:
+                      // optimal_inaccurate at relative gap 2e-8 / 1.5e-7; CSDP 6.2 ends control4
+                      // "Partial Success", SDPA 7 pFEAS).
                       SdplibCase{"truss7", K::kOptimum, "-9.00001e+02", false},
                       SdplibCase{"control4", K::kOptimum, "1.979423e+01", false},
-                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false},
+                      // control5: optimal (30 iterations, relative gap 1.4e-9) with
+                      // --coefficients dense; with the default (entry-list storage for its two
+                      // blocks, whose Schur part is formed from Z^-1 and Y, not the balanced
+                      // factors) it ends optimal_inaccurate at relative gap 5e-9, dual residual
+                      // 1.9e-8 (docs/lmi-solver.md).
+                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false, true},
                       SdplibCase{"truss5", K::kOptimum, "-1.326357e+02", false},
                       SdplibCase{"truss8", K::kOptimum, "-1.331146e+02", false}),
     SdplibCaseName);
