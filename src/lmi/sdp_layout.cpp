@@ -69,7 +69,10 @@ std::size_t LowerNonzeros(const SdpBlock& b, const BlockCoefficient& k) {
 bool PreferSparseCoefficients(int size, int num_vars, std::size_t lower_nonzeros) {
   if (size < 24 || num_vars == 0) return false;
   const double lower = double(size) * (size + 1) / 2.0;
-  return double(lower_nonzeros) <= 0.1 * lower * num_vars;
+  // 2 %: max-cut and theta coefficients (one entry) on blocks from 10 up; not control-type
+  // coefficients that fill whole rows and columns (SDPLIB control5's block of 50: 8.7 %),
+  // whose Schur part is kept in the H^T H form for its accuracy near the optimum.
+  return double(lower_nonzeros) <= 0.02 * lower * num_vars;
 }
 
 LayoutScaling ScalingFromNorms(const Eigen::VectorXd& c, const Eigen::VectorXd& norm2, double f0_norm2) {

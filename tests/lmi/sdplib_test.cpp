@@ -50,12 +50,12 @@ INSTANTIATE_TEST_SUITE_P(
                       // "Partial Success", SDPA 7 pFEAS).
                       SdplibCase{"truss7", K::kOptimum, "-9.00001e+02", false},
                       SdplibCase{"control4", K::kOptimum, "1.979423e+01", false},
-                      // control5: optimal (30 iterations, relative gap 1.4e-9) with
-                      // --coefficients dense; with the default (entry-list storage for its two
-                      // blocks, whose Schur part is formed from Z^-1 and Y, not the balanced
-                      // factors) it ends optimal_inaccurate at relative gap 5e-9, dual residual
-                      // 1.9e-8 (docs/lmi-solver.md).
-                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false, true},
+                      // control5: optimal (31 iterations) since kAuto keeps its block of 50
+                      // (control-type coefficients, 8.7 % fill) dense and only the block of 25
+                      // (one entry per coefficient) as entry lists; with both blocks as entry
+                      // lists (the first kAuto rule, fill <= 10 %) it ended optimal_inaccurate at
+                      // relative gap 5e-9, dual residual 1.9e-8 (docs/lmi-solver.md).
+                      SdplibCase{"control5", K::kOptimum, "1.68836e+01", false},
                       SdplibCase{"truss5", K::kOptimum, "-1.326357e+02", false},
                       SdplibCase{"truss8", K::kOptimum, "-1.331146e+02", false}),
     SdplibCaseName);

@@ -45,7 +45,7 @@ enum class SchurMethod {
 /// How each block keeps its coefficient matrices F_i (and so how its part of the Schur
 /// complement is assembled).
 enum class CoefficientStorage {
-  /// Sparse for a non-diagonal block of size >= 24 whose coefficients have at most 10 % of
+  /// Sparse for a non-diagonal block of size >= 24 whose coefficients have at most 2 % of
   /// their lower triangles nonzero; dense otherwise (every SPEC family, SDPLIB's control,
   /// hinf and truss problems).
   kAuto,
