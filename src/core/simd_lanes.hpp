@@ -30,10 +30,15 @@ FZLMI_LANES_INLINE V4 Sel(M4 m, V4 a, V4 b) { return m ? a : b; }
 FZLMI_LANES_INLINE bool Any(M4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 
 /// Unaligned 32-byte load and store (one instruction each: a load that matches one earlier
-/// store is forwarded from it).
-using V4u = double __attribute__((vector_size(32), aligned(8)));
-FZLMI_LANES_INLINE V4 Load4(const double* p) { return *reinterpret_cast<const V4u*>(p); }
-FZLMI_LANES_INLINE void Store4(double* p, V4 v) { *reinterpret_cast<V4u*>(p) = v; }
+/// store is forwarded from it). Through memcpy: an access through a reinterpret_cast vector
+/// type is undefined at an address that is not 32-byte aligned (UBSan reports it), and
+/// compilers emit the same single unaligned move for the copy.
+FZLMI_LANES_INLINE V4 Load4(const double* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+FZLMI_LANES_INLINE void Store4(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
 
 using V2l = double __attribute__((vector_size(16)));
 FZLMI_LANES_INLINE V2l Low(V4 x) { return __builtin_shufflevector(x, x, 0, 1); }

@@ -135,21 +135,7 @@ void PdEngine::AssembleGram() {
 void PdEngine::ProjectDualDirection() {
   if (!gram_ok_) return;
   const int K = chunks_.count();
-  const int m = L.m;
-  std::fill(vec_partial_.begin(), vec_partial_.end(), 0.0);
-  ParallelFor(K, threads_, [&](int k, int) {
-    double* out = &vec_partial_[std::size_t(k) * m];
-    for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
-      const LayoutBlock& blk = L.blocks[b];
-      const int* v = &L.vars[blk.var_begin];
-      for (int j = 0; j < blk.num_vars; ++j) out[v[j]] += CoefDot(L, blk, j, &dY_[blk.mat]);
-    }
-  });
-  ge_ = r_;
-  for (int k = 0; k < K; ++k) {
-    for (int i = 0; i < m; ++i) ge_[i] -= vec_partial_[std::size_t(k) * m + i];
-  }
-  for (int i : L.unused_vars) ge_[i] = 0.0;
+  DirectionDualError();  // ge_ = r - A(dY)
   gram_.Solve(ge_, &gw_);
   ParallelFor(K, threads_, [&](int k, int) {
     for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
