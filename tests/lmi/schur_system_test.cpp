@@ -29,13 +29,18 @@ SdpLayout DenseLayout(int m) {
   return L;
 }
 
+// A dense SchurSystem for L holding M = H^T H.
+void LoadGram(const SdpLayout& L, const Eigen::MatrixXd& H, SchurSystem* s) {
+  s->Init(L, false);
+  Eigen::Map<Eigen::MatrixXd>(s->values(), L.m, L.m) = H.transpose() * H;
+}
+
 TEST(SchurSystem, WellConditionedUsesPlainCholesky) {
   const int m = 12;
   const Eigen::MatrixXd H = GradedFactor(40, m, 1e-2);
   const SdpLayout L = DenseLayout(m);
   SchurSystem s;
-  s.Init(L, false);
-  Eigen::Map<Eigen::MatrixXd>(s.values(), m, m) = H.transpose() * H;
+  LoadGram(L, H, &s);
   bool reg = true;
   ASSERT_TRUE(s.Factor(&reg));
   EXPECT_FALSE(reg);
@@ -50,8 +55,7 @@ TEST(SchurSystem, NumericallyIndefiniteMTakesTheShiftedFallback) {
   const Eigen::MatrixXd H = GradedFactor(120, m, 1e-10);
   const SdpLayout L = DenseLayout(m);
   SchurSystem s;
-  s.Init(L, false);
-  Eigen::Map<Eigen::MatrixXd>(s.values(), m, m) = H.transpose() * H;
+  LoadGram(L, H, &s);
   bool reg = false;
   ASSERT_TRUE(s.Factor(&reg));
   EXPECT_TRUE(reg) << "M is numerically indefinite: its plain Cholesky must fail";
@@ -66,8 +70,7 @@ TEST(SchurSystem, UpperFactorFromQrOfHSolvesAndRestores) {
   const Eigen::MatrixXd H = GradedFactor(120, m, 1e-4);
   const SdpLayout L = DenseLayout(m);
   SchurSystem s;
-  s.Init(L, false);
-  Eigen::Map<Eigen::MatrixXd>(s.values(), m, m) = H.transpose() * H;
+  LoadGram(L, H, &s);
   bool reg = true;
   ASSERT_TRUE(s.Factor(&reg));
   EXPECT_FALSE(reg);
