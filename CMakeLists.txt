@@ -54,19 +54,27 @@ if(FZLMI_NATIVE)
   add_compile_options(-march=native)
 endif()
 
-# glibc's vector math library (libmvec: sin, cos, exp of two lanes per call) for the
+# glibc's vector math library (libmvec: sin, cos, exp of two or four lanes per call) for the
 # simulation's hot path (src/core/vector_math.hpp, docs/architecture.md). g++ links it through
 # libm's linker script; where it does not link, the scalar libm is used instead.
 include(CheckCXXSourceCompiles)
 check_cxx_source_compiles("
-#include <emmintrin.h>
+#include <immintrin.h>
 extern \"C\" __m128d _ZGVbN2v_exp(__m128d);
 extern \"C\" __m128d _ZGVbN2v_sin(__m128d);
 extern \"C\" __m128d _ZGVbN2v_cos(__m128d);
-int main() {
+extern \"C\" __m256d _ZGVdN4v_exp(__m256d);
+extern \"C\" __m256d _ZGVdN4v_sin(__m256d);
+extern \"C\" __m256d _ZGVdN4v_cos(__m256d);
+__attribute__((target(\"avx2\"))) double Wide() {
+  double o[4];
+  _mm256_storeu_pd(o, _mm256_add_pd(_ZGVdN4v_exp(_mm256_set1_pd(1.0)), _mm256_add_pd(_ZGVdN4v_sin(_mm256_set1_pd(1.0)), _ZGVdN4v_cos(_mm256_set1_pd(1.0)))));
+  return o[0];
+}
+int main(int argc, char**) {
   double o[2];
   _mm_storeu_pd(o, _mm_add_pd(_ZGVbN2v_exp(_mm_set1_pd(1.0)), _mm_add_pd(_ZGVbN2v_sin(_mm_set1_pd(1.0)), _ZGVbN2v_cos(_mm_set1_pd(1.0)))));
-  return o[0] > 2.0 ? 0 : 1;
+  return argc > 5 ? static_cast<int>(Wide()) : (o[0] > 2.0 ? 0 : 1);
 }" FZLMI_LIBMVEC_LINKS)
 if(NOT FZLMI_LIBMVEC_LINKS)
   add_compile_definitions(FZLMI_NO_LIBMVEC)
@@ -86,6 +94,13 @@ target_link_libraries(fzlmi
   PRIVATE fzlmi_warnings yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
           ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} Threads::Threads)
 target_compile_definitions(fzlmi PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
+# Calls inside the library bind to the library's own definitions (no interposition of its
+# symbols by another object): GCC may then inline them and the linker calls them directly,
+# not through the PLT (the per-sample checks of a campaign: docs/performance.md).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(fzlmi PRIVATE -fno-semantic-interposition)
+endif()
+target_link_options(fzlmi PRIVATE -Wl,-Bsymbolic-functions)
 
 # ---- the command line: apps/fzlmi/*.cpp, one file per subcommand ----
 file(GLOB FZLMI_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/fzlmi/*.cpp)

@@ -40,40 +40,38 @@ FZLMI_LANES_INLINE V4 Load4(const double* p) {
 }
 FZLMI_LANES_INLINE void Store4(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
 
-using V2l = double __attribute__((vector_size(16)));
-FZLMI_LANES_INLINE V2l Low(V4 x) { return __builtin_shufflevector(x, x, 0, 1); }
-FZLMI_LANES_INLINE V2l High(V4 x) { return __builtin_shufflevector(x, x, 2, 3); }
-FZLMI_LANES_INLINE V4 Join(V2l lo, V2l hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3); }
-
-/// exp, sin and cos of each lane by the two-lane calls of vector_math.hpp (lanes 0-1, then
-/// 2-3), the same functions Exp2 and SinCos2 call: each lane gets the value its argument gets
-/// in any lane of any call.
+/// exp, sin and cos of each lane by the variant of vector_math.hpp the scalar path uses, so
+/// each lane gets the value its argument gets there (in any lane of any call). kAvx2: the
+/// caller is an AVX2 function (batch_simulator.cpp's AVX2 entry points, chosen only on a CPU
+/// with AVX2, where ActiveVectorMath() is kAvx2Lanes): the four-lane calls directly on the
+/// vector. Otherwise through vector_math.hpp's dispatching four-argument functions.
+template <bool kAvx2>
+FZLMI_LANES_INLINE V4 ExpLanes(V4 x) {
 #if FZLMI_HAVE_LIBMVEC
-FZLMI_LANES_INLINE V4 Exp4(V4 x) { return Join(_ZGVbN2v_exp(Low(x)), _ZGVbN2v_exp(High(x))); }
-FZLMI_LANES_INLINE void SinCos4(V4 x, V4* s, V4* c) {
-  const V2l lo = Low(x), hi = High(x);
-  *s = Join(_ZGVbN2v_sin(lo), _ZGVbN2v_sin(hi));
-  *c = Join(_ZGVbN2v_cos(lo), _ZGVbN2v_cos(hi));
-}
-#else
-FZLMI_LANES_INLINE V4 Exp4(V4 x) {
+  if constexpr (kAvx2) return _ZGVdN4v_exp(x);
+#endif
   double in[4], out[4];
   std::memcpy(in, &x, sizeof x);
-  Exp2(in, out);
-  Exp2(in + 2, out + 2);
+  Exp4(in, out);
   V4 r;
   std::memcpy(&r, out, sizeof r);
   return r;
 }
-FZLMI_LANES_INLINE void SinCos4(V4 x, V4* s, V4* c) {
+template <bool kAvx2>
+FZLMI_LANES_INLINE void SinCosLanes(V4 x, V4* s, V4* c) {
+#if FZLMI_HAVE_LIBMVEC
+  if constexpr (kAvx2) {
+    *s = _ZGVdN4v_sin(x);
+    *c = _ZGVdN4v_cos(x);
+    return;
+  }
+#endif
   double in[4], so[4], co[4];
   std::memcpy(in, &x, sizeof x);
-  SinCos2(in, so, co);
-  SinCos2(in + 2, so + 2, co + 2);
+  SinCos4(in, so, co);
   std::memcpy(s, so, sizeof so);
   std::memcpy(c, co, sizeof co);
 }
-#endif
 
 }  // namespace fzlmi::internal
 

@@ -151,14 +151,13 @@ void FuzzyRuleBases::EvaluateTwoJoint(const double* z, Values* values) const {
   const auto& parts = options_.partitions;
   double* __restrict mu = values->mu.data();
   if (options_.normalized) {
-    // The one-exp path of each variable, its four exponentials in two vector calls (the same
-    // values as one call per variable: vector_math.hpp).
+    // The one-exp path of each variable, its four exponentials in one four-argument call (the
+    // same values as one call per variable: vector_math.hpp).
     int ks[4] = {0, 0, 0, 0};
     double b[4] = {0.0, 0.0, 0.0, 0.0}, r[4];
     bool regular[4];
     for (int v = 0; v < 4; ++v) regular[v] = parts[static_cast<std::size_t>(v)].RegularExponent<3>(z[v], &ks[v], &b[v]);
-    internal::Exp2(b, r);
-    internal::Exp2(b + 2, r + 2);
+    internal::Exp4(b, r);
     for (int v = 0; v < 4; ++v) {
       const auto& p = parts[static_cast<std::size_t>(v)];
       if (regular[v])

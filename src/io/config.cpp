@@ -252,7 +252,13 @@ std::string ConfigNode::Choice(const std::string& key, const std::vector<std::st
   for (const auto& ch : choices) {
     if (v == ch) return v;
   }
-  c.Fail("'" + Shorten(v) + "' is not one of: " + Join(choices));
+  // Appended piece by piece: GCC 12 reports a false -Wrestrict on "'" + std::string&& once
+  // the function may be inlined (-fno-semantic-interposition).
+  std::string why = "'";
+  why += Shorten(v);
+  why += "' is not one of: ";
+  why += Join(choices);
+  c.Fail(why);
 }
 std::string ConfigNode::Choice(const std::string& key, const std::vector<std::string>& choices,
                                const std::string& fallback) const {

@@ -73,12 +73,14 @@ struct TwoLinkLaneTerms {
 };
 
 /// G (row-major G[0..3]), F and d of W arms at q, qd (TwoLinkArm::Evaluate and, for a
-/// coupling scale, CouplingScaledArm's G); `terms`, when given, receives the others.
+/// coupling scale, CouplingScaledArm's G); `terms`, when given, receives the others. kAvx2:
+/// the caller is an AVX2 function (simd_lanes.hpp's SinCosLanes).
+template <bool kAvx2>
 FZLMI_LANES_INLINE void EvaluateLanes(const TwoLinkLanes& p, const V4* q, const V4* qd, V4* G, V4* F, V4* d,
                                       TwoLinkLaneTerms* terms = nullptr) {
   V4 sn[2], cs[2];
-  fzlmi::internal::SinCos4(q[0], &sn[0], &cs[0]);
-  fzlmi::internal::SinCos4(q[1], &sn[1], &cs[1]);
+  fzlmi::internal::SinCosLanes<kAvx2>(q[0], &sn[0], &cs[0]);
+  fzlmi::internal::SinCosLanes<kAvx2>(q[1], &sn[1], &cs[1]);
   const V4 s1 = sn[0], c1 = cs[0], s2 = sn[1], c2 = cs[1];
   const V4 cd = s1 * s2 + c1 * c2;
   const V4 sd = s1 * c2 - c1 * s2;

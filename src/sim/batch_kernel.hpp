@@ -5,7 +5,7 @@
 /// layout (y[k] holds element k of every lane). Every lane performs the scalar kernel's IEEE
 /// operations in its order: the reductions keep one accumulator per element of Eigen's packet
 /// (redux_order.hpp) per lane, so they round as the scalar path's; exp, sin, cos are the
-/// two-lane libmvec calls of vector_math.hpp (element-wise); branches are lane selects of
+/// libmvec variant of vector_math.hpp the scalar path uses (element-wise); branches are lane selects of
 /// values computed as the branches compute them. Hence each lane is bit for bit the scalar
 /// path (tests/sim/batch_simulator_test.cpp). The functions are always inlined into the
 /// per-target entry points of batch_simulator.cpp (baseline and AVX2, no FMA).
@@ -17,6 +17,7 @@
 #include "core/simd_lanes.hpp"
 #include "fzlmi/control/projection.hpp"
 #include "fzlmi/fuzzy/gaussian_partition.hpp"
+#include "fzlmi/sim/reference.hpp"
 #include "robot/two_link_lanes.hpp"
 
 #pragma GCC diagnostic push
@@ -61,6 +62,58 @@ struct BatchSample {
 struct BatchRef {
   V4 q[2], qd[2], qdd[2];
 };
+
+/// The references of W loops (two joints each): per lane, a set point, or tracking
+/// q_r,i = offset_i + a_i sin(w_i t), with the products Reference::Evaluate forms (a w and
+/// (-a w) w, precomputed: the same roundings).
+struct BatchReference {
+  M4 tracking;
+  bool any_tracking = false;
+  V4 set_point[2], frequency[2], amplitude[2], offset[2], aw[2], naww[2];
+};
+
+inline BatchReference MakeBatchReference(const Reference* const* refs) {
+  BatchReference p{};
+  for (int l = 0; l < kLanes; ++l) {
+    const Reference& r = *refs[l];
+    const bool tracking = r.kind == Reference::Kind::kTracking;
+    p.tracking[l] = tracking ? -1 : 0;
+    p.any_tracking |= tracking;
+    for (int i = 0; i < 2; ++i) {
+      p.set_point[i][l] = r.set_point[i];
+      const double w = tracking ? r.frequency[i] : 0.0, a = tracking ? r.amplitude[i] : 0.0;
+      p.frequency[i][l] = w;
+      p.amplitude[i][l] = a;
+      p.offset[i][l] = tracking ? r.offset[i] : 0.0;
+      p.aw[i][l] = a * w;
+      p.naww[i][l] = -a * w * w;
+    }
+  }
+  return p;
+}
+
+/// Reference::Evaluate of every lane at time t (the same operations per lane, sin and cos by
+/// the scalar path's variant: simd_lanes.hpp).
+template <bool kAvx2>
+FZLMI_LANES_INLINE void EvaluateReferenceLanes(const BatchReference& p, double t, BatchRef* r) {
+  const V4 zero = {0.0, 0.0, 0.0, 0.0};
+  if (!p.any_tracking) {
+    for (int i = 0; i < 2; ++i) {
+      r->q[i] = p.set_point[i];
+      r->qd[i] = zero;
+      r->qdd[i] = zero;
+    }
+    return;
+  }
+  const V4 tv = fzlmi::internal::Splat(t);
+  for (int i = 0; i < 2; ++i) {
+    V4 sn, cs;
+    fzlmi::internal::SinCosLanes<kAvx2>(p.frequency[i] * tv, &sn, &cs);
+    r->q[i] = p.tracking ? p.offset[i] + p.amplitude[i] * sn : p.set_point[i];
+    r->qd[i] = p.tracking ? p.aw[i] * cs : zero;
+    r->qdd[i] = p.tracking ? p.naww[i] * sn : zero;
+  }
+}
 
 /// Sum_i a_i b_i over L elements per lane in Eigen's order for packets of P doubles
 /// (redux_order.hpp's ReduxProductSum): accumulator j of packet p is element j of Eigen's.
@@ -109,10 +162,13 @@ FZLMI_LANES_INLINE V4 NormBallLanes(V4 norm2, V4 wt, V4 gamma, V4 bound, V4 ball
   return none ? zero : value;
 }
 
-/// dy/dt of DerivativeTwoLink on every lane (SoA y, dy of kBatchState), without the sample.
-template <int P, bool kSample = false>
+/// dy/dt of DerivativeTwoLink on every lane (SoA y, dy of kBatchState), and the sample into
+/// `out` when it is not null (one copy of the code for the four stages of a step: the kernel is
+/// bound by its instruction fetch, docs/performance.md).
+template <int P, bool kAvx2>
 FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V4* __restrict y, V4* __restrict d,
-                                 BatchSample* __restrict out = nullptr) {
+                                 BatchSample* __restrict out) {
+  const bool kSample = out != nullptr;
   using fzlmi::internal::Sel;
   using fzlmi::internal::Splat;
   const V4 zero = {0.0, 0.0, 0.0, 0.0}, one = Splat(1.0);
@@ -127,7 +183,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   // The robot at the true state.
   const V4 q[2] = {x[0], x[2]}, qd[2] = {x[1], x[3]};
   V4 G[4], F[2], dr[2];
-  robot::internal::EvaluateLanes(c.arm, q, qd, G, F, dr, kSample ? &out->terms : nullptr);
+  robot::internal::EvaluateLanes<kAvx2>(c.arm, q, qd, G, F, dr, kSample ? &out->terms : nullptr);
 
   // The fuzzy bases: memberships of the four inputs (GaussianPartition::RegularExponent and
   // RegularMemberships<3>, the branches on the nearest centre as selects).
@@ -150,7 +206,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     b[v] = c.b_scale[v] * u;
   }
   V4 rr[4];
-  for (int v = 0; v < 4; ++v) rr[v] = fzlmi::internal::Exp4(b[v]);
+  for (int v = 0; v < 4; ++v) rr[v] = fzlmi::internal::ExpLanes<kAvx2>(b[v]);
   for (int v = 0; v < 4; ++v) {
     const V4 rv = rr[v], rinv = one / rv;
     const V4 A = rv * c.sf0[v], B = rinv * c.sf0[v];
@@ -182,7 +238,12 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   for (int i = 0; i < 2; ++i) {
     const V4 m[3] = {Sel(c.f_extra_is_qd2[i], mu[3][0], mu[2][0]), Sel(c.f_extra_is_qd2[i], mu[3][1], mu[2][1]),
                      Sel(c.f_extra_is_qd2[i], mu[3][2], mu[2][2])};
-    for (int k = 0; k < kBatchF; ++k) phi[i][k] = psi[k / 3] * m[k % 3];
+    // phi_i[3 a + b] = psi[a] m[b], unrolled (an index k / 3, k % 3 cost GCC ~16 instructions
+    // per product).
+#pragma GCC unroll 9
+    for (int a = 0; a < kBatchG; ++a)
+#pragma GCC unroll 3
+      for (int bb = 0; bb < 3; ++bb) phi[i][3 * a + bb] = psi[a] * m[bb];
   }
 
   // s = B^T P e_used (left to right, as the fixed-size product sums).
@@ -196,6 +257,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   V4 nf2 = zero, wf_theta = zero, u[2];
   for (int i = 0; i < 2; ++i) {
     const V4 cf = c.neg_gamma1 * s[i];
+#pragma GCC unroll 27
     for (int k = 0; k < kBatchF; ++k) dtf[kBatchF * i + k] = cf * phi[i][k];
     const V4 acc = ReduxLanes<kBatchF, P>(tf + kBatchF * i, phi[i]);
     nf2 += ReduxLanes<kBatchF, P>(tf + kBatchF * i, tf + kBatchF * i);
@@ -203,7 +265,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     const V4 g = ReduxLanes<kBatchG, P>(tg + kBatchG * i, psi);
     const V4 gh = Sel(g < c.g_m, c.g_m, Sel(c.g_M < g, c.g_M, g));  // std::clamp
     u[i] = (((-acc + r.qdd[i]) + c.K[i][0] * eu[2 * i]) + c.K[i][1] * eu[2 * i + 1]) / gh;
-    if constexpr (kSample) {
+    if (kSample) {
       out->f_hat[i] = acc;
       out->g_hat_raw[i] = g;
       out->g_hat[i] = gh;
@@ -223,7 +285,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
       const V4 th = tg[kBatchG * i + k];
       const M4 held = ((th <= c.box_lo) & (v < zero)) | ((th >= c.box_hi) & (v > zero));
       dtg[kBatchG * i + k] = Sel(held, zero, v);
-      if constexpr (kSample) held_count += Sel(held, one, zero);
+      if (kSample) held_count += Sel(held, one, zero);
     }
   }
   // Robot (2) and the observer (33)-(34).
@@ -235,7 +297,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     d[4 + 2 * i] = xh[2 * i + 1] + c.L[i][0] * qbar;
     d[4 + 2 * i + 1] = c.L[i][1] * qbar;
   }
-  if constexpr (kSample) {
+  if (kSample) {
     for (int k = 0; k < 4; ++k) {
       out->x_r[k] = xr[k];
       out->e[k] = e[k];
@@ -308,9 +370,10 @@ struct BasisLanes {
 /// Rk4Stage and Rk4Final, element for element); r_now, r_mid, r_end are the references at t,
 /// t + h / 2 and t + h. The new y stays in work[0..kBatchState) (StoreLanes writes it back), so
 /// that the sample's theta pointers into y_lanes still see the old state. With advance false,
-/// only stage 1. `work` holds 5 * kBatchState.
-template <int P>
-FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now, const BatchRef& r_mid,
+/// only stage 1. `work` holds 5 * kBatchState. rhs(c, r, y, dy, out) is RhsLanes, one
+/// out-of-line copy (batch_simulator.cpp).
+template <class Rhs>
+FZLMI_LANES_INLINE void Rk4StepLanes(Rhs rhs, const BatchLanes& c, const BatchRef& r_now, const BatchRef& r_mid,
                                      const BatchRef& r_end, double h, bool advance, const double* const* y_lanes,
                                      BatchSample* __restrict sample, const BasisLanes& basis, V4* __restrict work) {
   using fzlmi::internal::Splat;
@@ -320,24 +383,24 @@ FZLMI_LANES_INLINE void Rk4StepLanes(const BatchLanes& c, const BatchRef& r_now,
   V4* __restrict acc = work + 3 * kBatchState;
   V4* __restrict k = work + 4 * kBatchState;
   ToLanes(y_lanes, y);
-  RhsLanes<P, true>(c, r_now, y, k1, sample);
+  rhs(c, r_now, y, k1, sample);
   ScatterLanes<12>(sample->mu, basis.mu);
   ScatterLanes<2 * kBatchF>(sample->phi, basis.phi);
   ScatterLanes<2 * kBatchG>(sample->psi, basis.psi);
   if (!advance) return;
   const V4 hh = Splat(0.5 * h), hv = Splat(h), h6 = Splat(h / 6.0), two = Splat(2.0);
   for (int i = 0; i < kBatchState; ++i) tmp[i] = y[i] + hh * k1[i];
-  RhsLanes<P>(c, r_mid, tmp, k);
+  rhs(c, r_mid, tmp, k, nullptr);
   for (int i = 0; i < kBatchState; ++i) {
     tmp[i] = y[i] + hh * k[i];
     acc[i] = k1[i] + two * k[i];
   }
-  RhsLanes<P>(c, r_mid, tmp, k);
+  rhs(c, r_mid, tmp, k, nullptr);
   for (int i = 0; i < kBatchState; ++i) {
     tmp[i] = y[i] + hv * k[i];
     acc[i] += two * k[i];
   }
-  RhsLanes<P>(c, r_end, tmp, k);
+  rhs(c, r_end, tmp, k, nullptr);
   for (int i = 0; i < kBatchState; ++i) y[i] = y[i] + h6 * (acc[i] + k[i]);
 }
 
@@ -352,7 +415,12 @@ FZLMI_LANES_INLINE int StoreLanes(const BatchLanes& c, V4* __restrict work, doub
   using fzlmi::internal::Splat;
   const V4 zero = Splat(0.0), lim = Splat(limit);
   M4 bad = {0, 0, 0, 0};
-  for (int i = 0; i < kBatchState; ++i) bad |= (work[i] - work[i]) != zero;  // NaN exactly when not finite
+  // x - x is NaN exactly when x is not finite (else 0): the sum of those is NaN exactly when
+  // some element is not finite (two operations per element, one compare at the end).
+  V4 nan_sum = zero;
+#pragma GCC unroll 8
+  for (int i = 0; i < kBatchState; ++i) nan_sum += work[i] - work[i];
+  bad |= nan_sum != zero;
   for (int i = 0; i < 8; ++i) {
     const V4 a = work[i] < zero ? -work[i] : work[i];
     bad |= a > lim;

@@ -25,13 +25,25 @@ constexpr int kPacket = Eigen::internal::packet_traits<double>::size;  // the sc
 using StepFn = void (*)(const BatchLanes&, const BatchRef&, const BatchRef&, const BatchRef&, double, bool,
                         const double* const*, BatchSample*, const BasisLanes&, V4*);
 using StoreFn = int (*)(const BatchLanes&, V4*, double, double* const*, double*);
+using ReferenceFn = void (*)(const BatchReference&, double, BatchRef*);
 
 // The two compiled variants; the kernel is always inlined into each, so each gets its
-// target's instructions (AVX2 without FMA: no contraction can change a rounding).
+// target's instructions (AVX2 without FMA: no contraction can change a rounding). The
+// right-hand side is one out-of-line function per variant, called for the four stages: four
+// inlined copies made a 50 KB step function that the CPU could not keep in its instruction
+// caches (docs/performance.md).
+__attribute__((target("avx2"), noinline)) void RhsAvx2(const BatchLanes& c, const BatchRef& r, const V4* y, V4* d,
+                                                       BatchSample* out) {
+  RhsLanes<kPacket, true>(c, r, y, d, out);
+}
+__attribute__((noinline)) void RhsBaseline(const BatchLanes& c, const BatchRef& r, const V4* y, V4* d,
+                                           BatchSample* out) {
+  RhsLanes<kPacket, false>(c, r, y, d, out);
+}
 __attribute__((target("avx2"))) void StepAvx2(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm,
                                               const BatchRef& re, double h, bool advance, const double* const* y,
                                               BatchSample* sample, const BasisLanes& basis, V4* work) {
-  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, basis, work);
+  Rk4StepLanes(RhsAvx2, c, rn, rm, re, h, advance, y, sample, basis, work);
 }
 __attribute__((target("avx2"))) int StoreAvx2(const BatchLanes& c, V4* work, double limit, double* const* y,
                                               double* restored) {
@@ -39,15 +51,20 @@ __attribute__((target("avx2"))) int StoreAvx2(const BatchLanes& c, V4* work, dou
 }
 void StepBaseline(const BatchLanes& c, const BatchRef& rn, const BatchRef& rm, const BatchRef& re, double h,
                   bool advance, const double* const* y, BatchSample* sample, const BasisLanes& basis, V4* work) {
-  Rk4StepLanes<kPacket>(c, rn, rm, re, h, advance, y, sample, basis, work);
+  Rk4StepLanes(RhsBaseline, c, rn, rm, re, h, advance, y, sample, basis, work);
 }
 int StoreBaseline(const BatchLanes& c, V4* work, double limit, double* const* y, double* restored) {
   return StoreLanes<kPacket>(c, work, limit, y, restored);
 }
+__attribute__((target("avx2"))) void ReferenceAvx2(const BatchReference& p, double t, BatchRef* r) {
+  EvaluateReferenceLanes<true>(p, t, r);
+}
+void ReferenceBaseline(const BatchReference& p, double t, BatchRef* r) { EvaluateReferenceLanes<false>(p, t, r); }
 
 struct Kernel {
   StepFn step;
   StoreFn store;
+  ReferenceFn reference;
 };
 
 bool LaneInScope(const ClosedLoop<2>& loop) {
@@ -110,18 +127,6 @@ BatchLanes MakeLanes(ClosedLoop<2>* const* loops) {
   return c;
 }
 
-void EvaluateRefs(ClosedLoop<2>* const* loops, double t, BatchRef* r) {
-  for (int l = 0; l < kLanes; ++l) {
-    double q[2], qd[2], qdd[2];
-    loops[l]->reference().Evaluate(t, q, qd, qdd);
-    for (int i = 0; i < 2; ++i) {
-      r->q[i][l] = q[i];
-      r->qd[i][l] = qd[i];
-      r->qdd[i][l] = qdd[i];
-    }
-  }
-}
-
 /// Lane l of the batched sample into a ClosedLoopSample (what the loop's own Derivative
 /// would have filled: the same values).
 void FillSample(const BatchSample& b, int l, double t, const Eigen::VectorXd& y, bool inertia_from_g,
@@ -179,6 +184,9 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
   ClosedLoop<2>* lane_loop[kLanes];
   for (int l = 0; l < kLanes; ++l) lane_loop[l] = loops[l < n ? l : 0];
   const BatchLanes c = MakeLanes(lane_loop);
+  const Reference* lane_ref[kLanes];
+  for (int l = 0; l < kLanes; ++l) lane_ref[l] = &lane_loop[l]->reference();
+  const BatchReference refs = MakeBatchReference(lane_ref);
   constexpr int m = kBatchState;
   Eigen::VectorXd y[kLanes];
   std::vector<ClosedLoopSample<2>> lane_sample;
@@ -252,11 +260,11 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
     }
     // The reference at t is the last step's at t + h when the two times are equal (often:
     // k dt and (k - 1) dt + dt round alike); the same values, one evaluation fewer.
-    if (k == 0 || !(t == t_end_prev)) EvaluateRefs(lane_loop, t, &r_now);
+    if (k == 0 || !(t == t_end_prev)) kernel.reference(refs, t, &r_now);
     else r_now = r_end;
     if (advance) {
-      EvaluateRefs(lane_loop, t + 0.5 * h, &r_mid);
-      EvaluateRefs(lane_loop, t + h, &r_end);
+      kernel.reference(refs, t + 0.5 * h, &r_mid);
+      kernel.reference(refs, t + h, &r_end);
       t_end_prev = t + h;
     }
     kernel.step(c, r_now, r_mid, r_end, h, advance, y_ptr, sample.get(), basis, work);
@@ -310,9 +318,9 @@ void Validate(std::size_t lanes, std::span<const Eigen::VectorXd> y0, std::size_
 
 Kernel ChooseKernel(BatchVariant v) {
   if (v == BatchVariant::kAvx2 && !BatchAvx2Available()) throw std::logic_error("the CPU has no AVX2");
-  if (v == BatchVariant::kBaseline) return {StepBaseline, StoreBaseline};
-  if (v == BatchVariant::kAvx2) return {StepAvx2, StoreAvx2};
-  return Kernel{StepAvx2, StoreAvx2};  // kAuto without AVX2 does not get here (SimulateBatchWith)
+  if (v == BatchVariant::kBaseline) return {StepBaseline, StoreBaseline, ReferenceBaseline};
+  if (v == BatchVariant::kAvx2) return {StepAvx2, StoreAvx2, ReferenceAvx2};
+  return Kernel{StepAvx2, StoreAvx2, ReferenceAvx2};  // kAuto without AVX2 does not get here (SimulateBatchWith)
 }
 
 }  // namespace
@@ -342,7 +350,7 @@ std::vector<SimulationSummary> SimulateBatchWith(BatchVariant variant, std::span
   // Without AVX2 the baseline variant (GCC's lowering of the 4-wide vectors to SSE2 pairs) is
   // slower than the scalar path (docs/performance.md): kAuto then runs the runs one by one.
   const bool batch = variant != BatchVariant::kAuto || BatchAvx2Available();
-  const Kernel kernel = batch ? ChooseKernel(variant) : Kernel{nullptr, nullptr};
+  const Kernel kernel = batch ? ChooseKernel(variant) : Kernel{nullptr, nullptr, nullptr};
   std::vector<SimulationSummary> out(loops.size());
   for (std::size_t first = 0; first < loops.size(); first += kLanes) {
     const std::size_t count = std::min<std::size_t>(kLanes, loops.size() - first);

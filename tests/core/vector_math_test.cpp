@@ -37,7 +37,8 @@ TEST(VectorMath, AccurateToAFewUlpOverTheSimulationsRanges) {
       worst_exp = std::max(worst_exp, Ulps(e[l], std::exp(static_cast<long double>(b[l]))));
     }
   }
-  // glibc documents at most 4 ulp for these libmvec functions; the scalar fallback is < 1.
+  // glibc documents at most 4 ulp for these libmvec functions (SSE2 and AVX2 variants alike;
+  // this measures the variant the process uses); the scalar fallback is < 1.
   EXPECT_LE(worst_sin, 4.0);
   EXPECT_LE(worst_cos, 4.0);
   EXPECT_LE(worst_exp, 4.0);
@@ -64,6 +65,51 @@ TEST(VectorMath, EachLaneDependsOnItsOwnArgumentOnly) {
     SinCos1(a, &s, &c);
     ASSERT_EQ(s, s1[0]);
     ASSERT_EQ(c, c1[0]);
+  }
+}
+
+TEST(VectorMath, FourArgumentFormsAreTheTwoArgumentValues) {
+  // Exp4 and SinCos4 (the fuzzy bases, the batched lanes) give each argument the bits of the
+  // two-argument forms (the arm, the reference), in every lane and with any neighbours.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-60.0, 60.0);
+  for (int k = 0; k < 5000; ++k) {
+    double x[4];
+    for (double& v : x) v = u(rng) * (k % 5 == 0 ? 1e4 : 1.0);
+    double e4[4], s4[4], c4[4];
+    Exp4(x, e4);
+    SinCos4(x, s4, c4);
+    for (int l = 0; l < 4; ++l) {
+      double s, c;
+      SinCos1(x[l], &s, &c);
+      ASSERT_EQ(e4[l], Exp1(x[l])) << x[l];
+      ASSERT_EQ(s4[l], s) << x[l];
+      ASSERT_EQ(c4[l], c) << x[l];
+    }
+  }
+}
+
+TEST(VectorMath, TheVariantFollowsTheCpu) {
+  const VectorMathKind k = ActiveVectorMath();
+  EXPECT_EQ(k, DetectVectorMath());  // once per process: every call the same variant
+  if (!kVectorMath) {
+    EXPECT_EQ(k, VectorMathKind::kScalarLibm);
+    return;
+  }
+  EXPECT_EQ(k == VectorMathKind::kAvx2Lanes, __builtin_cpu_supports("avx2") != 0) << ToString(k);
+  if (k == VectorMathKind::kAvx2Lanes) {
+    // The dispatching forms are the four-lane calls themselves.
+    const double x[4] = {0.3, -2.5, 17.0, 1e-3};
+    double e[4], ew[4], s[4], sw[4], c[4], cw[4];
+    Exp4(x, e);
+    Exp4Avx2(x, ew);
+    SinCos4(x, s, c);
+    SinCos4Avx2(x, sw, cw);
+    for (int l = 0; l < 4; ++l) {
+      EXPECT_EQ(e[l], ew[l]);
+      EXPECT_EQ(s[l], sw[l]);
+      EXPECT_EQ(c[l], cw[l]);
+    }
   }
 }
 
