@@ -43,23 +43,27 @@ FZLMI_LANES_INLINE void Store4(double* p, V4 v) { std::memcpy(p, &v, sizeof v); 
 /// exp, sin and cos of each lane by the variant of vector_math.hpp the scalar path uses, so
 /// each lane gets the value its argument gets there (in any lane of any call). kAvx2: the
 /// caller is an AVX2 function (batch_simulator.cpp's AVX2 entry points, chosen only on a CPU
-/// with AVX2, where ActiveVectorMath() is kAvx2Lanes): the four-lane calls directly on the
-/// vector. Otherwise through vector_math.hpp's dispatching four-argument functions.
+/// with AVX2, where ActiveVectorMath() is kAvx2Lanes): the four-lane calls on the vector, by
+/// value with GCC; clang refuses a 32-byte vector argument in a function not itself compiled
+/// for AVX (these helpers are, until inlined), so there the same functions are called through
+/// memory (Exp4Avx2, SinCos4Avx2: the same values; slower, and clang builds only the sanitizer
+/// suite). Otherwise through vector_math.hpp's dispatching four-argument functions.
 template <bool kAvx2>
 FZLMI_LANES_INLINE V4 ExpLanes(V4 x) {
-#if FZLMI_HAVE_LIBMVEC
+#if FZLMI_HAVE_LIBMVEC && !defined(__clang__)
   if constexpr (kAvx2) return _ZGVdN4v_exp(x);
 #endif
   double in[4], out[4];
   std::memcpy(in, &x, sizeof x);
-  Exp4(in, out);
+  if constexpr (kAvx2) Exp4Avx2(in, out);
+  else Exp4(in, out);
   V4 r;
   std::memcpy(&r, out, sizeof r);
   return r;
 }
 template <bool kAvx2>
 FZLMI_LANES_INLINE void SinCosLanes(V4 x, V4* s, V4* c) {
-#if FZLMI_HAVE_LIBMVEC
+#if FZLMI_HAVE_LIBMVEC && !defined(__clang__)
   if constexpr (kAvx2) {
     *s = _ZGVdN4v_sin(x);
     *c = _ZGVdN4v_cos(x);
@@ -68,7 +72,8 @@ FZLMI_LANES_INLINE void SinCosLanes(V4 x, V4* s, V4* c) {
 #endif
   double in[4], so[4], co[4];
   std::memcpy(in, &x, sizeof x);
-  SinCos4(in, so, co);
+  if constexpr (kAvx2) SinCos4Avx2(in, so, co);
+  else SinCos4(in, so, co);
   std::memcpy(s, so, sizeof so);
   std::memcpy(c, co, sizeof co);
 }
