@@ -63,9 +63,9 @@ check_cxx_source_compiles("
 extern \"C\" __m128d _ZGVbN2v_exp(__m128d);
 extern \"C\" __m128d _ZGVbN2v_sin(__m128d);
 extern \"C\" __m128d _ZGVbN2v_cos(__m128d);
-extern \"C\" __m256d _ZGVdN4v_exp(__m256d);
-extern \"C\" __m256d _ZGVdN4v_sin(__m256d);
-extern \"C\" __m256d _ZGVdN4v_cos(__m256d);
+extern \"C\" __attribute__((target(\"avx2\"))) __m256d _ZGVdN4v_exp(__m256d);
+extern \"C\" __attribute__((target(\"avx2\"))) __m256d _ZGVdN4v_sin(__m256d);
+extern \"C\" __attribute__((target(\"avx2\"))) __m256d _ZGVdN4v_cos(__m256d);
 __attribute__((target(\"avx2\"))) double Wide() {
   double o[4];
   _mm256_storeu_pd(o, _mm256_add_pd(_ZGVdN4v_exp(_mm256_set1_pd(1.0)), _mm256_add_pd(_ZGVdN4v_sin(_mm256_set1_pd(1.0)), _ZGVdN4v_cos(_mm256_set1_pd(1.0)))));

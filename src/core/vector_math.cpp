@@ -1,6 +1,6 @@
 #include "core/vector_math.hpp"
 
-#include <stdexcept>
+#include <cmath>
 
 namespace fzlmi::internal {
 
@@ -32,8 +32,16 @@ __attribute__((target("avx2"))) void SinCos4Avx2(const double* x, double* s, dou
   _mm256_storeu_pd(c, _ZGVdN4v_cos(v));
 }
 #else
-void Exp4Avx2(const double*, double*) { throw std::logic_error("Exp4Avx2: built without libmvec"); }
-void SinCos4Avx2(const double*, double*, double*) { throw std::logic_error("SinCos4Avx2: built without libmvec"); }
+// Without libmvec every variant is the scalar libm (the values of Exp4 and SinCos4).
+void Exp4Avx2(const double* x, double* e) {
+  for (int k = 0; k < 4; ++k) e[k] = std::exp(x[k]);
+}
+void SinCos4Avx2(const double* x, double* s, double* c) {
+  for (int k = 0; k < 4; ++k) {
+    s[k] = std::sin(x[k]);
+    c[k] = std::cos(x[k]);
+  }
+}
 #endif
 
 }  // namespace fzlmi::internal

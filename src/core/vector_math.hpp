@@ -71,7 +71,8 @@ inline VectorMathKind ActiveVectorMath() {
   return kind;
 }
 
-/// The four-lane AVX2 calls on four arguments (vector_math.cpp; only with kAvx2Lanes).
+/// The four-lane AVX2 calls on four arguments (vector_math.cpp; only with kAvx2Lanes; without
+/// libmvec, the scalar libm like every variant).
 void Exp4Avx2(const double* x, double* e);
 void SinCos4Avx2(const double* x, double* s, double* c);
 
