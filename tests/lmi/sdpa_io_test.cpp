@@ -9,6 +9,9 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/lmi/random_sdp.hpp"
@@ -346,7 +349,9 @@ TEST(SdpaIo, WriterRejectsIllFormedProblems) {
 }
 
 TEST(SdpaIo, WriteIsAtomic) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fzlmi_sdpa_io_test";
+  // One folder per process: two test runs (two build folders) on one machine must not share it.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fzlmi_sdpa_io_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto f = dir / "p.dat-s";
   SdpProblem p = GenerateRandomSdp(RandomSdpOptions()).problem;
