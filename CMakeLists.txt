@@ -96,7 +96,8 @@ target_link_libraries(fzlmi
 target_compile_definitions(fzlmi PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
 # Calls inside the library bind to the library's own definitions (no interposition of its
 # symbols by another object): GCC may then inline them and the linker calls them directly,
-# not through the PLT (the per-sample checks of a campaign: docs/performance.md).
+# not through the PLT (the batched simulation was 1.3x slower without the first flag:
+# docs/performance.md).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(fzlmi PRIVATE -fno-semantic-interposition)
 endif()

@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <cstring>
+#include <random>
 #include <cstdlib>
 #include <new>
 
@@ -11,6 +13,7 @@
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "core/vector_math.hpp"
 #include "sim/batch_simulator_internal.hpp"
 
 // Counts heap allocations, to report allocations per step next to the speed.
@@ -150,6 +153,95 @@ void BM_Rk4ObserverLoopDynamic(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * steps);
 }
 BENCHMARK(BM_Rk4ObserverLoopDynamic)->Unit(benchmark::kMillisecond);
+
+#if FZLMI_HAVE_LIBMVEC
+/// The two libmvec variants of core/vector_math.hpp on four arguments, 1,024 calls per
+/// iteration (independent calls: throughput). Arg `path`: 0, two two-lane SSE calls from
+/// baseline code (the SSE variant); 1, one four-lane AVX2 call by value inside AVX2 code (the
+/// batched lanes with GCC); 2, the out-of-line four-lane entry point (internal::Exp4Avx2,
+/// SinCos4Avx2) from baseline code (the scalar path on an AVX2 CPU). Arg `fn`: 0 exp, 1 sin and
+/// cos. Items are values. The counter `differing_calls` is how many of 1,000,000 four-argument
+/// calls on random arguments in [-8, 8] give some lane different bits in the two variants (why
+/// every caller must use the same one: vector_math.hpp).
+constexpr int kMathCalls = 1024;
+__attribute__((target("avx2"))) double Avx2Loop(int f, const double* x0) {
+  __m256d x = _mm256_loadu_pd(x0), acc = _mm256_setzero_pd();
+  const __m256d dx = _mm256_set1_pd(1e-7);
+  for (int i = 0; i < kMathCalls; ++i) {
+    x = _mm256_add_pd(x, dx);
+    acc = _mm256_add_pd(acc, f == 0 ? _ZGVdN4v_exp(x) : _mm256_add_pd(_ZGVdN4v_sin(x), _ZGVdN4v_cos(x)));
+  }
+  double o[4];
+  _mm256_storeu_pd(o, acc);
+  return o[0] + o[1] + o[2] + o[3];
+}
+double Sse2Loop(int f, const double* x0) {
+  __m128d lo = _mm_loadu_pd(x0), hi = _mm_loadu_pd(x0 + 2), acc = _mm_setzero_pd();
+  const __m128d dx = _mm_set1_pd(1e-7);
+  for (int i = 0; i < kMathCalls; ++i) {
+    lo = _mm_add_pd(lo, dx);
+    hi = _mm_add_pd(hi, dx);
+    if (f == 0) {
+      acc = _mm_add_pd(acc, _mm_add_pd(_ZGVbN2v_exp(lo), _ZGVbN2v_exp(hi)));
+    } else {
+      acc = _mm_add_pd(acc, _mm_add_pd(_ZGVbN2v_sin(lo), _ZGVbN2v_cos(lo)));
+      acc = _mm_add_pd(acc, _mm_add_pd(_ZGVbN2v_sin(hi), _ZGVbN2v_cos(hi)));
+    }
+  }
+  double o[2];
+  _mm_storeu_pd(o, acc);
+  return o[0] + o[1];
+}
+double EntryPointLoop(int f, const double* x0) {
+  double x[4] = {x0[0], x0[1], x0[2], x0[3]}, s[4], c[4], acc = 0.0;
+  for (int i = 0; i < kMathCalls; ++i) {
+    for (double& v : x) v += 1e-7;
+    if (f == 0) {
+      fzlmi::internal::Exp4Avx2(x, s);
+    } else {
+      fzlmi::internal::SinCos4Avx2(x, s, c);
+      s[0] += c[0];
+    }
+    acc += s[0];
+  }
+  return acc;
+}
+__attribute__((target("avx2"))) void Avx2Call(int f, const double* x, double* y) {
+  const __m256d v = _mm256_loadu_pd(x);
+  _mm256_storeu_pd(y, f == 0 ? _ZGVdN4v_exp(v) : _ZGVdN4v_sin(v));
+}
+void Sse2Calls(int f, const double* x, double* y) {
+  for (int k = 0; k < 4; k += 2) {
+    const __m128d v = _mm_loadu_pd(x + k);
+    _mm_storeu_pd(y + k, f == 0 ? _ZGVbN2v_exp(v) : _ZGVbN2v_sin(v));
+  }
+}
+void BM_LibmvecVariant(benchmark::State& state) {
+  if (!__builtin_cpu_supports("avx2")) {
+    state.SkipWithError("no AVX2");
+    return;
+  }
+  const int path = static_cast<int>(state.range(0)), f = static_cast<int>(state.range(1));
+  const double x0[4] = {0.1, -0.7, 1.3, 2.9};
+  for (auto _ : state) {
+    const double r = path == 0 ? Sse2Loop(f, x0) : path == 1 ? Avx2Loop(f, x0) : EntryPointLoop(f, x0);
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetItemsProcessed(state.iterations() * kMathCalls * 4);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  long differing = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    double a[4], ya[4], yb[4];
+    for (double& v : a) v = u(rng);
+    Avx2Call(f, a, ya);
+    Sse2Calls(f, a, yb);
+    differing += std::memcmp(ya, yb, sizeof ya) != 0;
+  }
+  state.counters["differing_calls"] = static_cast<double>(differing);  // fn 1: sin only
+}
+BENCHMARK(BM_LibmvecVariant)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"path", "fn"});
+#endif
 
 }  // namespace
 

@@ -8,8 +8,9 @@
 /// mode on every call.
 ///
 /// Variant: chosen once per process from the CPU (ActiveVectorMath): with AVX2 the four-lane
-/// calls (_ZGVdN4v_sin, _ZGVdN4v_cos, _ZGVdN4v_exp), two to five times faster per value than
-/// two two-lane SSE calls here (docs/performance.md); otherwise the two-lane SSE calls
+/// calls (_ZGVdN4v_sin, _ZGVdN4v_cos, _ZGVdN4v_exp), 1.6-4x faster per value than two two-lane
+/// SSE calls inside AVX2 code, not faster through Exp4Avx2 / SinCos4Avx2 from baseline code
+/// (`bench_sim --benchmark_filter=Libmvec`, docs/performance.md); otherwise the two-lane SSE calls
 /// (_ZGVbN2v_*). The two variants do not give the same bits (glibc's AVX2 kernels use FMA), so
 /// every caller, scalar or batched (simd_lanes.hpp), goes through the same variant: a two-
 /// argument call on an AVX2 machine is a four-lane call with its arguments repeated.

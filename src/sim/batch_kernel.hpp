@@ -5,10 +5,10 @@
 /// layout (y[k] holds element k of every lane). Every lane performs the scalar kernel's IEEE
 /// operations in its order: the reductions keep one accumulator per element of Eigen's packet
 /// (redux_order.hpp) per lane, so they round as the scalar path's; exp, sin, cos are the
-/// libmvec variant of vector_math.hpp the scalar path uses (element-wise); branches are lane selects of
-/// values computed as the branches compute them. Hence each lane is bit for bit the scalar
-/// path (tests/sim/batch_simulator_test.cpp). The functions are always inlined into the
-/// per-target entry points of batch_simulator.cpp (baseline and AVX2, no FMA).
+/// libmvec variant of vector_math.hpp the scalar path uses (element-wise); branches are lane
+/// selects of values computed as the branches compute them. Hence each lane is bit for bit the
+/// scalar path (tests/sim/batch_simulator_test.cpp). The functions are always inlined into the
+/// per-target functions of batch_simulator.cpp (baseline and AVX2, no FMA).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -168,7 +168,7 @@ FZLMI_LANES_INLINE V4 NormBallLanes(V4 norm2, V4 wt, V4 gamma, V4 bound, V4 ball
 template <int P, bool kAvx2>
 FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V4* __restrict y, V4* __restrict d,
                                  BatchSample* __restrict out) {
-  const bool kSample = out != nullptr;
+  const bool with_sample = out != nullptr;
   using fzlmi::internal::Sel;
   using fzlmi::internal::Splat;
   const V4 zero = {0.0, 0.0, 0.0, 0.0}, one = Splat(1.0);
@@ -183,7 +183,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
   // The robot at the true state.
   const V4 q[2] = {x[0], x[2]}, qd[2] = {x[1], x[3]};
   V4 G[4], F[2], dr[2];
-  robot::internal::EvaluateLanes<kAvx2>(c.arm, q, qd, G, F, dr, kSample ? &out->terms : nullptr);
+  robot::internal::EvaluateLanes<kAvx2>(c.arm, q, qd, G, F, dr, with_sample ? &out->terms : nullptr);
 
   // The fuzzy bases: memberships of the four inputs (GaussianPartition::RegularExponent and
   // RegularMemberships<3>, the branches on the nearest centre as selects).
@@ -265,7 +265,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     const V4 g = ReduxLanes<kBatchG, P>(tg + kBatchG * i, psi);
     const V4 gh = Sel(g < c.g_m, c.g_m, Sel(c.g_M < g, c.g_M, g));  // std::clamp
     u[i] = (((-acc + r.qdd[i]) + c.K[i][0] * eu[2 * i]) + c.K[i][1] * eu[2 * i + 1]) / gh;
-    if (kSample) {
+    if (with_sample) {
       out->f_hat[i] = acc;
       out->g_hat_raw[i] = g;
       out->g_hat[i] = gh;
@@ -285,7 +285,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
       const V4 th = tg[kBatchG * i + k];
       const M4 held = ((th <= c.box_lo) & (v < zero)) | ((th >= c.box_hi) & (v > zero));
       dtg[kBatchG * i + k] = Sel(held, zero, v);
-      if (kSample) held_count += Sel(held, one, zero);
+      if (with_sample) held_count += Sel(held, one, zero);
     }
   }
   // Robot (2) and the observer (33)-(34).
@@ -297,7 +297,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     d[4 + 2 * i] = xh[2 * i + 1] + c.L[i][0] * qbar;
     d[4 + 2 * i + 1] = c.L[i][1] * qbar;
   }
-  if (kSample) {
+  if (with_sample) {
     for (int k = 0; k < 4; ++k) {
       out->x_r[k] = xr[k];
       out->e[k] = e[k];
