@@ -38,6 +38,8 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# SHA-256 of the canonical config a certificate is bound to (io/digest).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # ---- warnings and sanitizers for the project's own code ----
 add_library(fzlmi_warnings INTERFACE)
@@ -92,7 +94,7 @@ target_include_directories(fzlmi
 target_link_libraries(fzlmi
   PUBLIC Eigen3::Eigen
   PRIVATE fzlmi_warnings yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
-          ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} Threads::Threads)
+          ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} OpenSSL::Crypto Threads::Threads)
 target_compile_definitions(fzlmi PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
 # Calls inside the library bind to the library's own definitions (no interposition of its
 # symbols by another object): GCC may then inline them and the linker calls them directly,

@@ -1,6 +1,7 @@
 // `fzlmi certify CONFIG`: does the stability condition hold over the uncertainty set of the
 // config, with what margins and bounds? Writes certificate.json and report.md (with plots).
 // Exit 0 certified, 1 not certified, 2 bad input, 3 numerical failure.
+#include <chrono>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -12,10 +13,15 @@
 #include "fzlmi/design/certificate_report.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
+#include "fzlmi/design/envelope_certificate.hpp"
+#include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/design/uncertainty_config.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/fuzzy/fuzzy_config.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/digest.hpp"
+#include "fzlmi/io/envelope_certificate_json.hpp"
+#include "fzlmi/io/envelope_report.hpp"
 #include "fzlmi/io/plot.hpp"
 #include "fzlmi/io/staged_output.hpp"
 #include "fzlmi/robot/robot_config.hpp"
@@ -29,12 +35,49 @@ struct CertifyFlags {
   std::optional<double> scale;
   std::string out = "certify-out";
   bool no_plots = false;
+  bool no_margins = false;
   std::string command;
 };
+
+int RunEnvelopeCertify(const CertifyFlags& flags, const io::Config& config, const io::ConfigNode& root) {
+  if (!flags.mode.empty() || !flags.grid.empty() || !flags.route.empty() || !flags.solver.empty())
+    throw InputError("--mode, --grid, --route and --solver apply to the scaled-set conditions (sf, ob57, obd), not to " +
+                     design::ResolveCondition(root, flags.condition));
+  design::EnvelopeOverrides ov;
+  ov.condition = flags.condition;
+  ov.scale = flags.scale;
+  ov.no_margins = flags.no_margins;
+  const design::EnvelopeSetup setup = design::ReadEnvelopeSetup(root, ov);
+  for (const char* s : {"simulation", "design", "verify", "uncertainty_set"}) root.Skip(s);
+  config.RejectUnknownKeys();
+  io::StagedOutput out(flags.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  design::EnvelopeCertificate cert = design::CertifyEnvelope(setup.envelope, setup.controller, setup.options);
+  cert.config_sha256 = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
+  io::EnvelopeReportContext ctx;
+  ctx.command = flags.command;
+  ctx.config = flags.config;
+  ctx.notes = setup.notes;
+  if (root.Has("uncertainty_set"))
+    ctx.notes.push_back("uncertainty_set is not used by the envelope conditions: the coupling is enclosed over the envelope");
+  ctx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.WriteText("certificate.json", io::EnvelopeCertificateToJson(cert));
+  out.WriteText("report.md", io::EnvelopeCertificateReport(cert, ctx));
+  out.Commit();
+  std::cout << "certify: " << io::EnvelopeBriefReport(cert) << "; " << (flags.out + "/certificate.json") << "\n";
+  for (const auto& r : cert.reasons) std::cout << "  reason: " << r << "\n";
+  return cert.verdict == design::Verdict::kCertified ? kExitOk : kExitNegative;
+}
 
 int RunCertify(const CertifyFlags& flags) {
   const io::Config config = io::Config::Load(flags.config);
   const io::ConfigNode root = config.Root();
+  {
+    design::EnvelopeLoop loop;
+    if (design::ParseEnvelopeCondition(design::ResolveCondition(root, flags.condition), &loop))
+      return RunEnvelopeCertify(flags, config, root);
+  }
+  root.Skip("envelope");
   design::CertifyOverrides ov{flags.condition, flags.mode, flags.grid, flags.route, flags.solver, flags.scale};
   const design::CertifySetup setup = design::ReadCertifySetup(root, ov);
   root.Skip("simulation");
@@ -69,7 +112,7 @@ std::function<int()> SetupCertify(CLI::App& parent) {
   auto flags = std::make_shared<CertifyFlags>();
   CLI::App* c = parent.add_subcommand("certify", "Certify a configuration: the LMI condition over its uncertainty set");
   c->add_option("config", flags->config, "Configuration file (YAML)")->required();
-  c->add_option("--condition", flags->condition, "sf | ob57 | obd (default: certify.condition, else obd)");
+  c->add_option("--condition", flags->condition, "ob_envelope | sf_envelope (the real loop over the config's envelope) | sf | ob57 | obd (scaled-set diagnostics) (default: certify.condition, else ob_envelope when the config has an envelope, else obd)");
   c->add_option("--mode", flags->mode, "grid | vertex (default: uncertainty_set.mode)");
   c->add_option("--grid", flags->grid, "A SPEC grid instead of the config's set: paper:ND,NE,NDD, halton:n,N, S, M, L, XL");
   c->add_option("--scale", flags->scale, "Factor on the uncertainty set (default: certify.scale, else 1)");
@@ -77,6 +120,7 @@ std::function<int()> SetupCertify(CLI::App& parent) {
   c->add_option("--solver", flags->solver, "SDP solver for the synthesis route: barrier | csdp (default: certify.solver, else barrier)");
   c->add_option("--out", flags->out, "Output folder (certificate.json, report.md, plots)");
   c->add_flag("--no-plots", flags->no_plots, "Do not write the PNG plots");
+  c->add_flag("--no-margins", flags->no_margins, "Envelope conditions: skip the physical-margin bisections");
   return [flags, c] {
     flags->command = RecordedCommand("certify", flags->config, *c);
     return RunCertify(*flags);

@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <cstdlib>
@@ -340,6 +343,85 @@ std::vector<std::string> Config::KeysRead() const {
     keys.insert(k);
   }
   return {keys.begin(), keys.end()};
+}
+
+namespace {
+
+void JsonString(const std::string& text, std::string* out) {
+  static const char* hex = "0123456789abcdef";
+  out->push_back('"');
+  for (const unsigned char ch : text) {
+    if (ch == '"' || ch == '\\') {
+      out->push_back('\\');
+      out->push_back(static_cast<char>(ch));
+    } else if (ch < 0x20) {
+      *out += "\\u00";
+      out->push_back(hex[ch >> 4]);
+      out->push_back(hex[ch & 15]);
+    } else {
+      out->push_back(static_cast<char>(ch));
+    }
+  }
+  out->push_back('"');
+}
+
+void Canonical(const YAML::Node& n, std::string* out) {
+  if (n.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Node>> kv;
+    for (const auto& e : n) kv.emplace_back(e.first.IsScalar() ? e.first.Scalar() : "?", e.second);
+    std::sort(kv.begin(), kv.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    out->push_back('{');
+    for (size_t i = 0; i < kv.size(); ++i) {
+      if (i) out->push_back(',');
+      JsonString(kv[i].first, out);
+      out->push_back(':');
+      Canonical(kv[i].second, out);
+    }
+    out->push_back('}');
+  } else if (n.IsSequence()) {
+    out->push_back('[');
+    bool first = true;
+    for (const auto& e : n) {
+      if (!first) out->push_back(',');
+      first = false;
+      Canonical(static_cast<const YAML::Node&>(e), out);
+    }
+    out->push_back(']');
+  } else if (n.IsScalar()) {
+    const std::string& t = n.Scalar();
+    // A plain (unquoted) scalar that reads whole as a finite number is a number.
+    char* end = nullptr;
+    errno = 0;
+    const double v = n.Tag() != "!" && !t.empty() ? std::strtod(t.c_str(), &end) : 0.0;
+    if (end && *end == '\0' && errno == 0 && std::isfinite(v) && !t.empty()) {
+      char buf[64];
+      const auto r = std::to_chars(buf, buf + sizeof buf, v);
+      out->append(buf, r.ptr);
+    } else {
+      JsonString(t, out);
+    }
+  } else {
+    *out += "null";
+  }
+}
+
+}  // namespace
+
+std::string Config::CanonicalText(const std::vector<std::string>& sections) const {
+  std::vector<std::string> keys = sections;
+  std::sort(keys.begin(), keys.end());
+  std::string out = "{";
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (i) out.push_back(',');
+    JsonString(keys[i], &out);
+    out.push_back(':');
+    const YAML::Node& root = doc_->root;
+    const YAML::Node child = root[keys[i]];
+    if (child.IsDefined()) Canonical(child, &out);
+    else out += "null";
+  }
+  out.push_back('}');
+  return out;
 }
 
 void Config::RejectUnknownKeys() const {

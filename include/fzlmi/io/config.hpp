@@ -95,6 +95,12 @@ class Config {
   /// Throws InputError naming the first key (in document order) that no reader consumed.
   void RejectUnknownKeys() const;
   const std::string& name() const;
+  /// A canonical text of the given top-level sections (absent ones are written as null):
+  /// JSON with map keys sorted, numbers in the shortest form that reads back the same
+  /// double, other scalars as JSON strings. Comments, key order, spacing and the spelling
+  /// of numbers (1.0, 1, 1e0) do not change it; any value does. What a certificate's
+  /// config digest is taken of (io/digest.hpp).
+  std::string CanonicalText(const std::vector<std::string>& sections) const;
   /// Every key path a reader consumed so far, list indices written "[]"
   /// ("fuzzy.inputs[].centres"), sorted: lets a test check docs/config.md against the code.
   std::vector<std::string> KeysRead() const;
