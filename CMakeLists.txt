@@ -38,6 +38,12 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# Arb (ball arithmetic, rigorous enclosures: src/core/ball.hpp) and FLINT, which it is built on;
+# Debian's libflint-arb-dev names the library flint-arb.
+find_path(ARB_INCLUDE_DIR arb.h PATH_SUFFIXES arb flint REQUIRED)
+find_path(FLINT_INCLUDE_DIR flint/flint.h REQUIRED)
+find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
+find_library(FLINT_LIBRARY flint REQUIRED)
 
 # ---- warnings and sanitizers for the project's own code ----
 add_library(fzlmi_warnings INTERFACE)
@@ -88,11 +94,11 @@ set_target_properties(fzlmi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PR
                                        EXPORT_NAME fzlmi)
 target_include_directories(fzlmi
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR} ${ARB_INCLUDE_DIR} ${FLINT_INCLUDE_DIR})
 target_link_libraries(fzlmi
   PUBLIC Eigen3::Eigen
   PRIVATE fzlmi_warnings yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
-          ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} Threads::Threads)
+          ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${ARB_LIBRARY} ${FLINT_LIBRARY} Threads::Threads)
 target_compile_definitions(fzlmi PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
 # Calls inside the library bind to the library's own definitions (no interposition of its
 # symbols by another object): GCC may then inline them and the linker calls them directly,

@@ -12,7 +12,8 @@ foreach(src ${FZLMI_TEST_SOURCES})
   string(REGEX REPLACE "_test$" "" unit ${unit})
   set(target test_${module}_${unit})
   add_executable(${target} ${src})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests ${ARB_INCLUDE_DIR}
+                             ${FLINT_INCLUDE_DIR})
   target_link_libraries(${target} PRIVATE fzlmi fzlmi_warnings GTest::gtest GTest::gmock GTest::gtest_main
                                           yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_definitions(${target} PRIVATE
