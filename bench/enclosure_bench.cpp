@@ -63,8 +63,9 @@ void BM_EncloseDriftNorm(benchmark::State& state) {
 }
 BENCHMARK(BM_EncloseDriftNorm)->Unit(benchmark::kMillisecond);
 
-/// The strategies: arg 0 split rule (0 best bound, 1 widest relative), arg 1 parameter
-/// splits (0 none, 1 inertial, 2 all), arg 2 parameter ascent for the lower bound (0, 1).
+/// The strategies: arg 0 split rule (0 best bound, 1 widest relative, 2 scored), arg 1
+/// parameter splits (0 none, 1 inertial, 2 all), arg 2 ascent for the lower bound (0, 1),
+/// arg 3 rescore_every (kScored), arg 4 the monotonicity test (0, 1).
 /// Budget 200,000 boxes: runs that do not converge within it say so (converged = 0).
 void BM_DriftStrategy(benchmark::State& state) {
   const auto p = Envelope();
@@ -72,7 +73,9 @@ void BM_DriftStrategy(benchmark::State& state) {
   EnclosureOptions o;
   o.relative_gap = 0.02;
   ri::DriftSearch search;
-  search.split = state.range(0) == 0 ? ri::SplitRule::kBestBound : ri::SplitRule::kWidestRelative;
+  search.split = static_cast<ri::SplitRule>(state.range(0));
+  search.rescore_every = static_cast<int>(state.range(3));
+  search.monotonicity = state.range(4) != 0;
   search.parameter_splits = static_cast<ri::ParameterSplits>(state.range(1));
   search.parameter_ascent = state.range(2) != 0;
   fzlmi::robot::DriftBound r;
@@ -86,7 +89,9 @@ void BM_DriftStrategy(benchmark::State& state) {
   state.counters["converged"] = r.converged;
 }
 BENCHMARK(BM_DriftStrategy)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1}, {4}, {0, 1}})
+    ->Args({2, 2, 1, 2, 1})
+    ->Args({2, 2, 1, 8, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

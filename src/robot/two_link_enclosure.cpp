@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/ball_gradient.hpp"
 #include "fzlmi/core/error.hpp"
 #include "robot/two_link_enclosure_internal.hpp"
 #include "robot/two_link_terms.hpp"
@@ -257,7 +258,15 @@ struct Bound {
 struct Node {
   Box box;
   Bound bound;
+  // SplitRule::kScored: each dimension's share of the bound's excess (bound minus the bound
+  // with that dimension collapsed to its midpoint), measured `age` splits ago and halved for
+  // each split along it since (the excess of a ball form is linear in the widths).
+  float score[kDims] = {};
+  int age = 0;  // 0: not measured yet
+  bool monotonicity_tested = false;
 };
+
+using Grad = fzlmi::internal::BallGradient<kDims>;
 
 /// The box's name for messages (every dimension that is not a point).
 std::string Describe(const Box& b) {
@@ -304,6 +313,12 @@ class DriftSearcher {
       set(kW1 + i, params.frequency[i]);
       set(kF1 + i, params.coulomb[i]);
     }
+    // F + d is odd in the state: sin, tanh and sign are odd, cos and sin^2 even, so
+    // c, g, tau_c, tau_d change sign with (q, qd) and G does not. On a box symmetric about 0
+    // the half qd1 >= 0 holds every value of |F + d| and |F_i + d_i|.
+    bool symmetric = true;
+    for (int d = kQ1; d <= kQd2; ++d) symmetric = symmetric && r.lo[d] == -r.hi[d];
+    if (symmetric && r.hi[kQd1] > 0.0) r.lo[kQd1] = 0.0;
     // Dimensions that may be split: the state's; the parameters' as chosen, and only those
     // that act (the coefficients of an unselected uncertainty term multiply nothing).
     const bool tau_c = HasTauC(params.uncertainty), tau_d = HasTauD(params.uncertainty);
@@ -339,8 +354,35 @@ class DriftSearcher {
         if (top.bound.failure != Failure::kNone) Fail(top, "not resolved by splitting within max_boxes");
         break;
       }
-      const Node node = Pop();
+      Node node = Pop();
       if (node.bound.failure == Failure::kNone) PointBound(node.box, &out);
+      if (search_.monotonicity && !node.monotonicity_tested && node.bound.failure == Failure::kNone) {
+        node.monotonicity_tested = true;
+        Bound mv;
+        mv.upper = mv.comp[0] = mv.comp[1] = INFINITY;
+        const bool collapsed = CollapseMonotone(&node.box, &mv);
+        ++boxes_;
+        if (collapsed) {
+          // The supremum of |F + d| lies on the face kept; the components' bounds over the
+          // part given up stay in the result through the box's bounds before the collapse.
+          Retire(Bound{0.0, {node.bound.comp[0], node.bound.comp[1]}, Failure::kNone}, &pruned_);
+          const Bound b = Evaluate(node.box);
+          ++boxes_;
+          node.bound.upper = std::min(node.bound.upper, b.upper);
+          for (int i = 0; i < 2; ++i) node.bound.comp[i] = std::min(node.bound.comp[i], b.comp[i]);
+          node.age = 0;
+        }
+        const bool tighter = mv.upper < node.bound.upper;
+        node.bound.upper = std::min(node.bound.upper, mv.upper);
+        for (int i = 0; i < 2; ++i) node.bound.comp[i] = std::min(node.bound.comp[i], mv.comp[i]);
+        if (collapsed || tighter) {
+          if (node.bound.upper <= out.lower)
+            Retire(node.bound, &pruned_);
+          else
+            Push(node);
+          continue;
+        }
+      }
       Node kids[2];
       if (!Split(node, kids)) {
         if (node.bound.failure != Failure::kNone) Fail(node, "a box too small to split");
@@ -449,6 +491,99 @@ class DriftSearcher {
     return out;
   }
 
+  /// The monotonicity test (Hansen and Walster, sec. 12.4) on |F + d|^2: where its partial
+  /// derivative along a dimension, 2 sum_i (F_i + d_i) d(F_i + d_i)/dx_j enclosed over the
+  /// whole box, has one sign, the supremum over the box is on the face at that end, and the
+  /// box is replaced by the face (for every dimension so found: each face is inside the box
+  /// the derivatives were enclosed over). True when a dimension collapsed. One evaluation.
+  bool CollapseMonotone(Box* b, Bound* mean_value) {
+    auto var = [b](int d) {
+      const Ball x = B(b->lo[d], b->hi[d]);
+      return b->hi[d] > b->lo[d] ? Grad::Variable(x, d) : Grad(x);
+    };
+    TwoLinkParams<Grad> p;
+    p.variant = params_.variant;
+    p.uncertainty = params_.uncertainty;
+    p.gravity = params_.gravity;
+    p.sign_smoothing = params_.sign_smoothing;
+    p.m1 = var(kM1), p.m2 = var(kM2p), p.l1 = var(kL1), p.l2 = var(kL2), p.payload = Grad(0.0);
+    for (int i = 0; i < 2; ++i) {
+      p.viscous[i] = var(kB1 + i), p.amplitude[i] = var(kA1 + i);
+      p.frequency[i] = var(kW1 + i), p.coulomb[i] = var(kF1 + i);
+    }
+    const Grad q[2] = {var(kQ1), var(kQ2)}, qd[2] = {var(kQd1), var(kQd2)};
+    Grad sign[2];
+    for (int i = 0; i < 2; ++i) {
+      const int d = kQd1 + i;
+      sign[i] = Grad(SignOfInterval(b->lo[d], b->hi[d]));
+      if (!sign[i].v.IsExact()) {  // the jump at qd_i = 0 has no derivative
+        sign[i].mask = 1u << d;
+        sign[i].d[d] = Ball::FromInterval(NAN, NAN);
+      }
+    }
+    TwoLinkTerms<Grad> t;
+    EvaluateTerms(p, q, qd, &t, sign);
+    if (!t.det.v.IsFinite() || t.det.v.ContainsZero()) return false;
+    bool any = false;
+    const unsigned mask = t.drift[0].mask | t.drift[1].mask;
+    fzlmi::internal::ForEachBit(mask, [&](int d) {
+      if (!(b->hi[d] > b->lo[d]) || !acts_[d]) return;
+      const Ball h = t.drift[0].v * t.drift[0].d[d] + t.drift[1].v * t.drift[1].d[d];
+      if (!h.IsFinite()) return;
+      if (h.Lower() > 0.0) {
+        b->lo[d] = b->hi[d];
+        any = true;
+      } else if (h.Upper() < 0.0) {
+        b->hi[d] = b->lo[d];
+        any = true;
+      }
+    });
+    MeanValueBound(*b, t.drift, mean_value);
+    return any;
+  }
+
+  /// The mean value form over the face `b` of the box the partials `drift` were enclosed over
+  /// (Hansen and Walster, sec. 6.1): each F_i + d_i lies in its value at the face's midpoint c
+  /// plus sum_j (its partials) (b_j - c_j): the remainder shrinks with the square of the width, where the
+  /// plain ball form's excess shrinks with the width. Two evaluations at a point.
+  void MeanValueBound(const Box& b, const Grad drift[2], Bound* out) const {
+    double c[kDims];
+    for (int d = 0; d < kDims; ++d) c[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
+    TwoLinkParams<Ball> p = base_;
+    p.m1 = Ball(c[kM1]), p.m2 = Ball(c[kM2p]), p.l1 = Ball(c[kL1]), p.l2 = Ball(c[kL2]);
+    for (int i = 0; i < 2; ++i) {
+      p.viscous[i] = Ball(c[kB1 + i]), p.amplitude[i] = Ball(c[kA1 + i]);
+      p.frequency[i] = Ball(c[kW1 + i]), p.coulomb[i] = Ball(c[kF1 + i]);
+    }
+    const Ball q[2] = {Ball(c[kQ1]), Ball(c[kQ2])}, qd[2] = {Ball(c[kQd1]), Ball(c[kQd2])};
+    // The sign at the midpoint is not the sign over the box where qd crosses 0; there the
+    // partial is unbounded anyway and the mean value form gives nothing.
+    const Ball sign[2] = {SignOfInterval(c[kQd1], c[kQd1]), SignOfInterval(c[kQd2], c[kQd2])};
+    TwoLinkTerms<Ball> t;
+    EvaluateTerms(p, q, qd, &t, sign);
+    out->failure = Failure::kNone;
+    for (int i = 0; i < 2; ++i) {
+      Ball f = t.drift[i];
+      fzlmi::internal::ForEachBit(drift[i].mask, [&](int d) {
+        if (b.hi[d] > b.lo[d]) f += drift[i].d[d] * B(b.lo[d] - c[d], b.hi[d] - c[d]);
+      });
+      out->comp[i] = f.IsFinite() ? f.MaxAbs() : INFINITY;
+    }
+    // The norm by the mean value form of |F + d|^2 itself, whose gradient
+    // 2 sum_i (F_i + d_i) grad(F_i + d_i) nearly vanishes near an interior maximum: the
+    // components' forms combined would keep a first-order excess there.
+    Ball g = Sqr(t.drift[0]) + Sqr(t.drift[1]);
+    fzlmi::internal::ForEachBit(drift[0].mask | drift[1].mask, [&](int d) {
+      if (!(b.hi[d] > b.lo[d])) return;
+      const Ball h = 2.0 * (drift[0].v * drift[0].d[d] + drift[1].v * drift[1].d[d]);
+      g += h * B(b.lo[d] - c[d], b.hi[d] - c[d]);
+    });
+    double upper = g.IsFinite() ? Sqrt(g).Upper() : INFINITY;
+    if (std::isfinite(out->comp[0]) && std::isfinite(out->comp[1]))
+      upper = std::min(upper, Sqrt(Sqr(Ball(out->comp[0])) + Sqr(Ball(out->comp[1]))).Upper());
+    out->upper = upper;
+  }
+
   /// The NumericalError of a box whose evaluation failed and cannot be resolved by splitting.
   [[noreturn]] void Fail(const Node& n, const char* why) const {
     const TwoLinkParams<Ball> p = BallParamsOf(n.box);
@@ -547,7 +682,45 @@ class DriftSearcher {
       }
       if (best < 0) return false;
       Halves(n.box, best, &kids[0].box, &kids[1].box);
-      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box);
+      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box), kids[k].age = 0;
+      boxes_ += 2;
+      return true;
+    }
+    if (search_.split == SplitRule::kScored) {
+      float score[kDims];
+      std::copy(n.score, n.score + kDims, score);
+      int age = n.age;
+      if (age == 0 || age >= search_.rescore_every) {
+        for (int d = 0; d < kDims; ++d) {
+          score[d] = -1.0f;
+          Box l, r;
+          if (!splittable_[d] || !Halves(n.box, d, &l, &r)) continue;
+          Box c = n.box;
+          c.lo[d] = c.hi[d] = 0.5 * (n.box.lo[d] + n.box.hi[d]);
+          const Bound u = Evaluate(c);
+          ++boxes_;
+          score[d] = static_cast<float>(std::max(0.0, n.bound.upper - u.upper));
+        }
+        age = 0;
+      }
+      int best = -1;
+      for (int d = 0; d < kDims; ++d) {
+        if (score[d] < 0.0f) continue;
+        Box l, r;
+        if (!Halves(n.box, d, &l, &r)) continue;
+        const bool wider = best >= 0 && (n.box.hi[d] - n.box.lo[d]) / initial_width_[d] >
+                                            (n.box.hi[best] - n.box.lo[best]) / initial_width_[best];
+        if (best < 0 || score[d] > score[best] || (score[d] == score[best] && wider)) best = d;
+      }
+      if (best < 0) return false;
+      Halves(n.box, best, &kids[0].box, &kids[1].box);
+      score[best] *= 0.5f;
+      for (int k = 0; k < 2; ++k) {
+        kids[k].bound = Evaluate(kids[k].box);
+        std::copy(score, score + kDims, kids[k].score);
+        kids[k].age = age + 1;
+        kids[k].monotonicity_tested = false;
+      }
       boxes_ += 2;
       return true;
     }

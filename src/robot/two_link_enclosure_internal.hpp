@@ -45,6 +45,11 @@ enum class SplitRule {
   kBestBound,
   /// The dimension widest relative to its width in the initial box.
   kWidestRelative,
+  /// The dimension with the largest share of the bound's excess: every `rescore_every`
+  /// splits, each dimension is collapsed to its midpoint in turn and the bound's decrease
+  /// measured (one evaluation per dimension); in between, the shares are inherited and the
+  /// split dimension's halved.
+  kScored,
 };
 
 /// Which parameter intervals the branch and bound may bisect (the others stay whole).
@@ -55,12 +60,17 @@ enum class ParameterSplits {
 };
 
 struct DriftSearch {
-  SplitRule split = SplitRule::kBestBound;
+  SplitRule split = SplitRule::kScored;
+  int rescore_every = 4;
   ParameterSplits parameter_splits = ParameterSplits::kInertial;
   /// Lower bounds: the popped box's midpoint is improved by coordinate ascent over the ends
   /// of its intervals (state and parameters, evaluated in double; the point found is then
   /// evaluated in balls and rounded down); false: the midpoint (state and parameters).
   bool parameter_ascent = true;
+  /// The monotonicity test on every box popped for the first time (one evaluation with
+  /// partial derivatives, core/ball_gradient.hpp): dimensions along which |F + d| is monotone
+  /// over the box collapse to the face that holds the supremum.
+  bool monotonicity = true;
 };
 
 DriftBound EncloseDriftNormWith(const TwoLinkParameterBox& params, const StateBox& box, const EnclosureOptions& options,

@@ -130,8 +130,11 @@ void EvaluateTerms(const TwoLinkParams<S>& p, const S q[2], const S qd[2], TwoLi
   const S k = m2p * x.l1l2 * x.sd;
   t->c[0] = k * Sqr(qd[1]);
   t->c[1] = (p.variant == TwoLinkVariant::kPaper ? k : -k) * Sqr(qd[0]);
-  t->g[0] = (-p.gravity) * (x.m12 * p.l1) * Sin(q[0]);
-  t->g[1] = (-p.gravity) * (m2p * p.l2) * Sin(q[1]);
+  S s1, c1, s2, c2;
+  SinCos(q[0], &s1, &c1);
+  SinCos(q[1], &s2, &c2);
+  t->g[0] = (-p.gravity) * (x.m12 * p.l1) * s1;
+  t->g[1] = (-p.gravity) * (m2p * p.l2) * s2;
   for (int i = 0; i < 2; ++i) {
     t->tau_c[i] = HasTauC(p.uncertainty) ? p.viscous[i] * qd[i] + p.amplitude[i] * Sin(p.frequency[i] * q[i]) : S(0.0);
     if (!HasTauD(p.uncertainty)) {
@@ -142,10 +145,16 @@ void EvaluateTerms(const TwoLinkParams<S>& p, const S q[2], const S qd[2], TwoLi
       t->tau_d[i] = p.coulomb[i] * (sign_qd ? sign_qd[i] : SignEnclosure(qd[i]));
     }
   }
-  const S r0 = t->c[0] + t->g[0] + t->tau_c[0] + t->tau_d[0];
-  const S r1 = t->c[1] + t->g[1] + t->tau_c[1] + t->tau_d[1];
-  t->drift[0] = -((x.dg00 * r0 + x.dg01 * r1) * x.inv_d);
-  t->drift[1] = -((x.dg01 * r0 + x.dg11 * r1) * x.inv_d);
+  // F + d = -G (c + g) - G (tau_c + tau_d). The first part in the reduced form of the file
+  // comment (the trig identities cancel the large, nearly equal gravity and Coriolis terms
+  // that -G (c + g) subtracts); the second as printed.
+  const double sigma = p.variant == TwoLinkVariant::kPaper ? -1.0 : 1.0;
+  const S qd1_sq = Sqr(qd[0]), qd2_sq = Sqr(qd[1]);
+  const S x0 = p.l2 * qd2_sq + sigma * (p.l1 * x.cd * qd1_sq) - p.gravity * c2;
+  const S x1 = sigma * (p.l1 * x.m12 * qd1_sq) + m2p * p.l2 * x.cd * qd2_sq - p.gravity * (x.m12 * c1);
+  const S t0 = t->tau_c[0] + t->tau_d[0], t1 = t->tau_c[1] + t->tau_d[1];
+  t->drift[0] = -((m2p * x.sd * x0 - p.gravity * (p.m1 * s1)) / (p.l1 * t->D)) - (x.dg00 * t0 + x.dg01 * t1) * x.inv_d;
+  t->drift[1] = x.sd * x1 / (p.l2 * t->D) - (x.dg01 * t0 + x.dg11 * t1) * x.inv_d;
 }
 
 /// The point parameters of an arm (payload 0).
