@@ -37,8 +37,6 @@ ScopedBallPrecision::ScopedBallPrecision(long bits) : previous_(static_cast<long
 }
 ScopedBallPrecision::~ScopedBallPrecision() { g_precision = static_cast<slong>(previous_); }
 
-Ball::Ball() { arb_init(x_); }
-
 Ball::Ball(double x) {
   arb_init(x_);
   arb_set_d(x_, x);
@@ -66,22 +64,12 @@ Ball::Ball(const Ball& other) {
   arb_set(x_, other.x_);
 }
 
-Ball::Ball(Ball&& other) noexcept {
-  arb_init(x_);
-  arb_swap(x_, other.x_);
-}
-
 Ball& Ball::operator=(const Ball& other) {
   if (this != &other) arb_set(x_, other.x_);
   return *this;
 }
 
-Ball& Ball::operator=(Ball&& other) noexcept {
-  if (this != &other) arb_swap(x_, other.x_);
-  return *this;
-}
-
-Ball::~Ball() { arb_clear(x_); }
+void Ball::Clear() { arb_clear(x_); }
 
 Ball& Ball::operator+=(const Ball& y) {
   arb_add(x_, x_, y.x_, g_precision);

@@ -12,8 +12,9 @@
 /// for an independent high-precision check (tests evaluate at 256 bits).
 ///
 /// Internal: not part of the public API (arb.h stays a private dependency of the library).
-/// Every member is defined out of line in ball.cpp, so code that includes this header needs
-/// Arb's headers but never links Arb itself.
+/// What is inline here uses only Arb's inline functions and macros (arb_init, arb_swap, the
+/// fields of arb_struct); everything that calls into Arb is defined in ball.cpp, so code that
+/// includes this header needs Arb's headers but never links Arb itself.
 
 #include <arb.h>
 
@@ -38,7 +39,7 @@ class ScopedBallPrecision {
 class Ball {
  public:
   /// The exact point 0.
-  Ball();
+  Ball() { arb_init(x_); }
   /// The exact point x (a double is exactly representable; NaN gives a non-finite ball).
   explicit Ball(double x);
   /// A ball containing every real of [lo, hi] (lo <= hi, both finite); the point lo when
@@ -47,10 +48,21 @@ class Ball {
   static Ball FromInterval(double lo, double hi);
 
   Ball(const Ball& other);
-  Ball(Ball&& other) noexcept;
+  Ball(Ball&& other) noexcept {
+    arb_init(x_);
+    arb_swap(x_, other.x_);
+  }
   Ball& operator=(const Ball& other);
-  Ball& operator=(Ball&& other) noexcept;
-  ~Ball();
+  Ball& operator=(Ball&& other) noexcept {
+    arb_swap(x_, other.x_);
+    return *this;
+  }
+  /// arb_clear, whose work (freeing limbs or big exponents) a ball of working precision
+  /// rarely has: the test is inline, the call only when there is something to free.
+  ~Ball() {
+    if (ARF_HAS_PTR(arb_midref(x_)) || COEFF_IS_MPZ(ARF_EXP(arb_midref(x_))) || COEFF_IS_MPZ(MAG_EXP(arb_radref(x_))))
+      Clear();
+  }
 
   Ball& operator+=(const Ball& y);
   Ball& operator-=(const Ball& y);
@@ -82,6 +94,7 @@ class Ball {
   const arb_struct* get() const { return x_; }
 
  private:
+  void Clear();
   arb_t x_;
 };
 

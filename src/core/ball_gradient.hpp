@@ -16,12 +16,45 @@
 
 namespace fzlmi::internal {
 
+/// Calls f(k) for every bit k set in mask.
+template <class F>
+inline void ForEachBit(unsigned mask, F&& f) {
+  while (mask) {
+    const int k = __builtin_ctz(mask);
+    f(k);
+    mask &= mask - 1;
+  }
+}
+
 template <int kMaxPartials>
 class BallGradient {
   static_assert(kMaxPartials <= 32, "the mask of nonzero partials is 32 bits");
 
  public:
   BallGradient() = default;
+  // Copies move the partials in use only (the others hold 0 in every gradient).
+  BallGradient(const BallGradient& o) : v(o.v), mask(o.mask) {
+    ForEachBit(mask, [&](int k) { d[k] = o.d[k]; });
+  }
+  BallGradient(BallGradient&& o) noexcept : v(std::move(o.v)), mask(o.mask) {
+    ForEachBit(mask, [&](int k) { d[k] = std::move(o.d[k]); });
+  }
+  BallGradient& operator=(const BallGradient& o) {
+    if (this == &o) return *this;
+    v = o.v;
+    ForEachBit(mask & ~o.mask, [&](int k) { d[k] = Ball(); });
+    ForEachBit(o.mask, [&](int k) { d[k] = o.d[k]; });
+    mask = o.mask;
+    return *this;
+  }
+  BallGradient& operator=(BallGradient&& o) noexcept {
+    v = std::move(o.v);
+    ForEachBit(mask & ~o.mask, [&](int k) { d[k] = Ball(); });
+    ForEachBit(o.mask, [&](int k) { d[k] = std::move(o.d[k]); });
+    mask = o.mask;
+    return *this;
+  }
+  ~BallGradient() = default;
   /// A constant (every partial 0).
   explicit BallGradient(double x) : v(x) {}
   explicit BallGradient(const Ball& x) : v(x) {}
@@ -37,16 +70,6 @@ class BallGradient {
   Ball d[kMaxPartials];  ///< d[k] holds 0 exactly unless bit k of mask is set
   unsigned mask = 0;
 };
-
-/// Calls f(k) for every bit k set in mask.
-template <class F>
-inline void ForEachBit(unsigned mask, F&& f) {
-  while (mask) {
-    const int k = __builtin_ctz(mask);
-    f(k);
-    mask &= mask - 1;
-  }
-}
 
 template <int K>
 BallGradient<K> operator-(const BallGradient<K>& a) {

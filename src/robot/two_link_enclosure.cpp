@@ -332,6 +332,7 @@ class DriftSearcher {
       initial_width_[d] = r.hi[d] - r.lo[d];
     }
     base_ = BallParams(params);
+    base_.m2 = B(r.lo[kM2p], r.hi[kM2p]);  // m2 + payload as one interval
     base_.payload = Ball(0.0);
   }
 
@@ -453,7 +454,13 @@ class DriftSearcher {
 
   TwoLinkParams<Ball> BallParamsOf(const Box& b) const {
     TwoLinkParams<Ball> p = base_;
-    auto set = [&b](Ball* x, int d) { *x = B(b.lo[d], b.hi[d]); };
+    // base_ holds the root box's balls: an interval not split yet keeps its ball.
+    auto set = [&](Ball* x, int d) {
+      if (b.lo[d] == b.hi[d])
+        *x = Ball(b.lo[d]);
+      else if (b.lo[d] != root_.lo[d] || b.hi[d] != root_.hi[d])
+        *x = B(b.lo[d], b.hi[d]);
+    };
     set(&p.m1, kM1);
     set(&p.m2, kM2p);
     set(&p.l1, kL1);
@@ -471,14 +478,16 @@ class DriftSearcher {
   Bound Evaluate(const Box& b) const {
     const TwoLinkParams<Ball> p = BallParamsOf(b);
     const Ball q[2] = {B(b.lo[kQ1], b.hi[kQ1]), B(b.lo[kQ2], b.hi[kQ2])};
-    const Ball qd[2] = {B(b.lo[kQd1], b.hi[kQd1]), B(b.lo[kQd2], b.hi[kQd2])};
     const Ball sign[2] = {SignOfInterval(b.lo[kQd1], b.hi[kQd1]), SignOfInterval(b.lo[kQd2], b.hi[kQd2])};
+    const Ball qd[2] = {B(b.lo[kQd1], b.hi[kQd1]), B(b.lo[kQd2], b.hi[kQd2])};
     TwoLinkTerms<Ball> t;
     EvaluateTerms(p, q, qd, &t, sign);
+    const Ball& det = t.det;
+    const Ball* drift = t.drift;
     Bound out;
-    if (!t.det.IsFinite() || t.det.ContainsZero())
+    if (!det.IsFinite() || det.ContainsZero())
       out.failure = Failure::kDeterminant;
-    else if (!t.drift[0].IsFinite() || !t.drift[1].IsFinite())
+    else if (!drift[0].IsFinite() || !drift[1].IsFinite())
       out.failure = Failure::kDrift;
     if (out.failure != Failure::kNone) {
       // Not yet an error: a wide box's balls may hold 0 where the determinant does not; the
@@ -486,9 +495,79 @@ class DriftSearcher {
       out.upper = out.comp[0] = out.comp[1] = INFINITY;
       return out;
     }
-    for (int i = 0; i < 2; ++i) out.comp[i] = t.drift[i].MaxAbs();
+    for (int i = 0; i < 2; ++i) out.comp[i] = drift[i].MaxAbs();
     out.upper = Sqrt(Sqr(Ball(out.comp[0])) + Sqr(Ball(out.comp[1]))).Upper();
+    if (search_.centered_q && (b.hi[kQ1] > b.lo[kQ1] || b.hi[kQ2] > b.lo[kQ2])) CenteredInQ(b, &out);
     return out;
+  }
+
+  /// The form centred in the angles (Hansen and Walster, sec. 6.1, on two of the variables):
+  /// for x in the box, F_i + d_i(x) lies in its ball over the box with q at the box's
+  /// midpoint c_q plus sum_{j = q1, q2} (its partial along q_j enclosed over the box)
+  /// (q_j - c_j); the same for |F + d|^2. The angles' ball form has a large excess here
+  /// (a_i sin(w_i q_i), sin(q1 - q2), sin q_i and cos q_i pull against each other, so the
+  /// sum of the terms' ranges is tens of times the range of the sum); the centred form's
+  /// excess shrinks with the square of the angles' widths. Tightens `out` where smaller.
+  void CenteredInQ(const Box& b, Bound* out) const {
+    using G2 = fzlmi::internal::BallGradient<2>;
+    int slot[kDims];
+    std::fill(slot, slot + kDims, -1);
+    slot[kQ1] = 0, slot[kQ2] = 1;
+    TwoLinkTerms<G2> g;
+    GradientTerms(b, slot, &g);
+    Box c = b;
+    const double cq[2] = {0.5 * (b.lo[kQ1] + b.hi[kQ1]), 0.5 * (b.lo[kQ2] + b.hi[kQ2])};
+    c.lo[kQ1] = c.hi[kQ1] = cq[0];
+    c.lo[kQ2] = c.hi[kQ2] = cq[1];
+    const TwoLinkParams<Ball> p = BallParamsOf(c);
+    const Ball q[2] = {Ball(cq[0]), Ball(cq[1])};
+    const Ball qd[2] = {B(b.lo[kQd1], b.hi[kQd1]), B(b.lo[kQd2], b.hi[kQd2])};
+    const Ball sign[2] = {SignOfInterval(b.lo[kQd1], b.hi[kQd1]), SignOfInterval(b.lo[kQd2], b.hi[kQd2])};
+    TwoLinkTerms<Ball> t;
+    EvaluateTerms(p, q, qd, &t, sign);
+    const Ball dq[2] = {B(b.lo[kQ1] - cq[0], b.hi[kQ1] - cq[0]), B(b.lo[kQ2] - cq[1], b.hi[kQ2] - cq[1])};
+    Ball f[2];
+    for (int i = 0; i < 2; ++i) {
+      f[i] = t.drift[i] + g.drift[i].d[0] * dq[0] + g.drift[i].d[1] * dq[1];
+      if (f[i].IsFinite()) out->comp[i] = std::min(out->comp[i], f[i].MaxAbs());
+    }
+    Ball n2 = Sqr(t.drift[0]) + Sqr(t.drift[1]);
+    for (int j = 0; j < 2; ++j) n2 += 2.0 * (g.drift[0].v * g.drift[0].d[j] + g.drift[1].v * g.drift[1].d[j]) * dq[j];
+    double upper = Sqrt(Sqr(Ball(out->comp[0])) + Sqr(Ball(out->comp[1]))).Upper();
+    if (n2.IsFinite()) upper = std::min(upper, Sqrt(n2).Upper());
+    out->upper = std::min(out->upper, upper);
+  }
+
+  /// The terms over box b with partial derivatives along the dimensions d with slot[d] >= 0
+  /// (partial number slot[d]); the others enter as constants (balls).
+  template <int K>
+  void GradientTerms(const Box& b, const int slot[kDims], TwoLinkTerms<fzlmi::internal::BallGradient<K>>* t) const {
+    using G = fzlmi::internal::BallGradient<K>;
+    auto var = [&](int d) {
+      const Ball x = B(b.lo[d], b.hi[d]);
+      return slot[d] >= 0 ? G::Variable(x, slot[d]) : G(x);
+    };
+    TwoLinkParams<G> p;
+    p.variant = params_.variant;
+    p.uncertainty = params_.uncertainty;
+    p.gravity = params_.gravity;
+    p.sign_smoothing = params_.sign_smoothing;
+    p.m1 = var(kM1), p.m2 = var(kM2p), p.l1 = var(kL1), p.l2 = var(kL2), p.payload = G(0.0);
+    for (int i = 0; i < 2; ++i) {
+      p.viscous[i] = var(kB1 + i), p.amplitude[i] = var(kA1 + i);
+      p.frequency[i] = var(kW1 + i), p.coulomb[i] = var(kF1 + i);
+    }
+    const G q[2] = {var(kQ1), var(kQ2)}, qd[2] = {var(kQd1), var(kQd2)};
+    G sign[2];
+    for (int i = 0; i < 2; ++i) {
+      const int d = kQd1 + i;
+      sign[i] = G(SignOfInterval(b.lo[d], b.hi[d]));
+      if (!sign[i].v.IsExact() && slot[d] >= 0) {  // the jump at qd_i = 0 has no derivative
+        sign[i].mask = 1u << slot[d];
+        sign[i].d[slot[d]] = Ball::FromInterval(NAN, NAN);
+      }
+    }
+    EvaluateTerms(p, q, qd, t, sign);
   }
 
   /// The monotonicity test (Hansen and Walster, sec. 12.4) on |F + d|^2: where its partial
@@ -497,32 +576,10 @@ class DriftSearcher {
   /// box is replaced by the face (for every dimension so found: each face is inside the box
   /// the derivatives were enclosed over). True when a dimension collapsed. One evaluation.
   bool CollapseMonotone(Box* b, Bound* mean_value) {
-    auto var = [b](int d) {
-      const Ball x = B(b->lo[d], b->hi[d]);
-      return b->hi[d] > b->lo[d] ? Grad::Variable(x, d) : Grad(x);
-    };
-    TwoLinkParams<Grad> p;
-    p.variant = params_.variant;
-    p.uncertainty = params_.uncertainty;
-    p.gravity = params_.gravity;
-    p.sign_smoothing = params_.sign_smoothing;
-    p.m1 = var(kM1), p.m2 = var(kM2p), p.l1 = var(kL1), p.l2 = var(kL2), p.payload = Grad(0.0);
-    for (int i = 0; i < 2; ++i) {
-      p.viscous[i] = var(kB1 + i), p.amplitude[i] = var(kA1 + i);
-      p.frequency[i] = var(kW1 + i), p.coulomb[i] = var(kF1 + i);
-    }
-    const Grad q[2] = {var(kQ1), var(kQ2)}, qd[2] = {var(kQd1), var(kQd2)};
-    Grad sign[2];
-    for (int i = 0; i < 2; ++i) {
-      const int d = kQd1 + i;
-      sign[i] = Grad(SignOfInterval(b->lo[d], b->hi[d]));
-      if (!sign[i].v.IsExact()) {  // the jump at qd_i = 0 has no derivative
-        sign[i].mask = 1u << d;
-        sign[i].d[d] = Ball::FromInterval(NAN, NAN);
-      }
-    }
+    int slot[kDims];
+    for (int d = 0; d < kDims; ++d) slot[d] = b->hi[d] > b->lo[d] ? d : -1;
     TwoLinkTerms<Grad> t;
-    EvaluateTerms(p, q, qd, &t, sign);
+    GradientTerms(*b, slot, &t);
     if (!t.det.v.IsFinite() || t.det.v.ContainsZero()) return false;
     bool any = false;
     const unsigned mask = t.drift[0].mask | t.drift[1].mask;
@@ -624,6 +681,10 @@ class DriftSearcher {
     for (int d = 0; d < kDims; ++d) x[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
     if (search_.parameter_ascent) {
       double best = PointNorm(x);
+      // A box whose midpoint is far below the best point found is there for its width, not
+      // for a better point: its ends rarely beat the bound, and the ascent costs 4 evaluations
+      // per dimension.
+      if (best < 0.8 * out->lower) return;
       for (int pass = 0; pass < 2; ++pass) {
         bool moved = false;
         for (int d = 0; d < kDims; ++d) {

@@ -71,6 +71,9 @@ struct DriftSearch {
   /// partial derivatives, core/ball_gradient.hpp): dimensions along which |F + d| is monotone
   /// over the box collapse to the face that holds the supremum.
   bool monotonicity = true;
+  /// Every box's bound also by the form centred in the angles (one more evaluation, and one
+  /// with the two angles' partials), the smaller kept.
+  bool centered_q = false;
 };
 
 DriftBound EncloseDriftNormWith(const TwoLinkParameterBox& params, const StateBox& box, const EnclosureOptions& options,

@@ -98,7 +98,7 @@ void EvaluateInertia(const TwoLinkParams<S>& p, const S q[2], TwoLinkTerms<S>* t
   t->D = p.m1 + NonnegativePart(x.m2p * Sqr(x.sd));  // m2' sin^2 >= 0: D >= m1
   // Every factor is positive: their product from the ends (a ball product of wide positive
   // balls may reach 0 though the determinant does not).
-  t->det = MulPositive(MulPositive(MulPositive(l1l1, l2l2), x.m2p), t->D);
+  t->det = MulPositive(l1l1 * l2l2, x.m2p * t->D);
   x.inv_d = 1.0 / t->D;
   // D G = [[1 / l1^2, -cos delta / (l1 l2)], [same, (m1 + m2') / (m2' l2^2)]].
   x.dg00 = 1.0 / l1l1;
