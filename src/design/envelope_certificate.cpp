@@ -2,6 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -10,6 +13,7 @@
 #include "design/envelope_internal.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/core/version.hpp"
+#include "fzlmi/linalg/lyapunov.hpp"
 #include "fzlmi/linalg/verified_pd.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 
@@ -182,7 +186,7 @@ BallMat Mul(const BallMat& a, const BallMat& b) {
   for (size_t i = 0; i < r; ++i)
     for (size_t l = 0; l < k; ++l) {
       const Ball& x = a[i][l];
-      if (x.IsExactZero()) continue;
+      if (x.IsExact() && x.Mid() == 0.0) continue;
       for (size_t j = 0; j < c; ++j) o[i][j] += x * b[l][j];
     }
   return o;
@@ -497,9 +501,52 @@ struct ProblemSpec {
   Eigen::VectorXd z0_lo, z0_hi;
   Eigen::VectorXd room;  // per coordinate of e (<= 0: not constrained; the verdict fails on it)
   int max_iterations = 200;
+  /// Diagonal scaling z = T z-hat (powers of two, so that P = T^-1 P-hat T^-1 is exact):
+  /// the solver sees coordinates of comparable size (velocities and observer errors differ
+  /// from positions by the gains, up to 10^6).
+  Eigen::VectorXd T;
+  double sigma = 0.0;  ///< smallest stability margin over the vertices
 };
 
+/// Powers of two that balance the nominal closed loop: T_jj = 2^round(-log2(X_jj) / 2) for
+/// A^T X + X A = -I at the box's centre vertex, so that T X T has a diagonal near one.
+Eigen::VectorXd BalancingScale(const ErrorDynamics& dyn, const std::vector<EnvelopeVertex>& vertices, double scale) {
+  Eigen::VectorXd T = Eigen::VectorXd::Ones(dyn.size);
+  if (vertices.empty()) return T;
+  EnvelopeVertex mid = vertices.front();
+  mid.G.setZero();
+  mid.d.setZero();
+  for (const auto& v : vertices) {
+    mid.G += v.G;
+    mid.d += v.d;
+  }
+  mid.G /= static_cast<double>(vertices.size());
+  mid.d /= static_cast<double>(vertices.size());
+  const Eigen::MatrixXd A = dyn.Closed(internal::InputGainError(mid, scale));
+  const linalg::LyapunovResult r = linalg::SolveLyapunov(A, Eigen::MatrixXd::Identity(dyn.size, dyn.size));
+  if (!r.ok() || !r.hurwitz) return T;
+  for (int j = 0; j < dyn.size; ++j)
+    if (r.X(j, j) > 0 && std::isfinite(r.X(j, j))) T(j) = std::exp2(std::round(-0.5 * std::log2(r.X(j, j))));
+  return T;
+}
+
+/// The smallest stability margin over the vertices: min_k -max Re lambda(A_k) (<= 0: some
+/// vertex is not Hurwitz, and no alpha > 0 can satisfy the decrease LMI there).
+double StabilityMargin(const ErrorDynamics& dyn, const std::vector<EnvelopeVertex>& vertices, double scale, int* worst) {
+  double m = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < vertices.size(); ++k) {
+    const Eigen::MatrixXd A = dyn.Closed(internal::InputGainError(vertices[k], scale));
+    const double r = -Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
+    if (r < m) {
+      m = r;
+      if (worst) *worst = static_cast<int>(k);
+    }
+  }
+  return m;
+}
+
 AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
+  const auto tstart = std::chrono::steady_clock::now();
   const ErrorDynamics& dyn = *spec.dyn;
   const int n = dyn.n, N = dyn.size;
   const bool with_r = spec.q0 > 0;
@@ -511,12 +558,15 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   const lmi::ScalarVariable obj = prob.NewScalar(spec.invariant ? "rho" : "tau");
   const double alpha_s = alpha * (1.0 + kEta);
   const Eigen::MatrixXd In = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXd& T = spec.T;
+  const Eigen::VectorXd Ti = T.cwiseInverse();
+  const Eigen::MatrixXd Ba = Ti.asDiagonal() * dyn.Ba, Br = Ti.asDiagonal() * dyn.Br;
   for (const auto& v : *spec.vertices) {
-    const Eigen::MatrixXd A = dyn.Closed(internal::InputGainError(v, spec.scale));
+    const Eigen::MatrixXd A = Ti.asDiagonal() * dyn.Closed(internal::InputGainError(v, spec.scale)) * T.asDiagonal();
     const lmi::AffineExpression X11 = -(A.transpose() * P + P * A + alpha_s * lmi::AffineExpression(P));
-    const lmi::AffineExpression X12 = -(spec.a0 * (P * dyn.Ba));
+    const lmi::AffineExpression X12 = -(spec.a0 * (P * Ba));
     if (with_r) {
-      const lmi::AffineExpression X13 = -(spec.q0 * (P * dyn.Br));
+      const lmi::AffineExpression X13 = -(spec.q0 * (P * Br));
       prob.AddLmi(lmi::Block({{X11, X12, X13},
                               {X12.transpose(), ba * In, Eigen::MatrixXd::Zero(n, n)},
                               {X13.transpose(), Eigen::MatrixXd::Zero(n, n), br * In}}) >= 0,
@@ -542,8 +592,7 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
       for (size_t f = 0; f < free.size(); ++f)
         if (mask >> f & 1) z(free[f]) = spec.z0_hi(free[f]);
       if (z.squaredNorm() == 0) continue;
-      const Eigen::MatrixXd zz = z * z.transpose();
-      // 1 - <z z^T, P> >= 0 as a 1 x 1 expression: -(z^T P z) via z^T P z.
+      z = Ti.cwiseProduct(z);
       const lmi::AffineExpression q = z.transpose() * lmi::AffineExpression(P) * z;
       prob.AddScalarInequality(Eigen::MatrixXd::Constant(1, 1, 1.0) - q >= 0);
     }
@@ -552,24 +601,33 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
       if (!(spec.room(c) > 0)) continue;
       Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(1, N);
       sel(0, dyn.ErrorIndex(c)) = 1.0;
-      const double r2 = spec.room(c) * spec.room(c);
+      const double r2 = spec.room(c) * spec.room(c) / (T(dyn.ErrorIndex(c)) * T(dyn.ErrorIndex(c)));
       prob.AddLmi(lmi::Block({{r2 * lmi::AffineExpression(obj), sel}, {sel.transpose(), P}}) >= 0, "invariance");
     }
   } else {
-    prob.AddLmi(lmi::Block({{obj * In2, dyn.Ce}, {dyn.Ce.transpose(), P}}) >= 0, "error bound");
+    const Eigen::MatrixXd CeT = dyn.Ce * T.asDiagonal();
+    prob.AddLmi(lmi::Block({{obj * In2, CeT}, {CeT.transpose(), P}}) >= 0, "error bound");
   }
   prob.Minimise(lmi::AffineExpression(obj));
   lmi::BarrierSolverOptions bo;
   bo.max_iterations = spec.max_iterations;
+  bo.block_generation_max_rounds = 12;
   const lmi::BarrierSolver solver(bo);
-  const lmi::BarrierSolverResult r = solver.Solve(std::move(prob).Compile(), lmi::SolveMode::kMinimiseObjective);
+  const auto t0 = std::chrono::steady_clock::now();
+  lmi::SdpProblem sdp = std::move(prob).Compile();
+  const auto t1 = std::chrono::steady_clock::now();
+  const lmi::BarrierSolverResult r = solver.Solve(sdp, lmi::SolveMode::kMinimiseObjective);
+  if (std::getenv("FZLMI_ENVELOPE_DEBUG"))
+    std::fprintf(stderr, "alpha %g: build+compile %.3f s, solve %.3f s, %d iterations, status %s, rounds %d, active %d\n", alpha,
+                 std::chrono::duration<double>(t1 - tstart).count(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(),
+                 r.summary.iterations, lmi::ToString(r.summary.status), r.summary.block_generation_rounds, r.summary.active_blocks);
   AlphaSolve out;
   if (r.summary.status != lmi::SolverStatus::kOptimal && r.summary.status != lmi::SolverStatus::kOptimalInaccurate)
     return out;
   out.ok = true;
   out.objective = obj.Value(r.x);
   EllipsoidClaim& c = out.claim;
-  c.P = P.Value(r.x);
+  c.P = Ti.asDiagonal() * P.Value(r.x) * Ti.asDiagonal();  // exact: T holds powers of two
   c.alpha = alpha;
   const double channels = with_r ? 2.0 : 1.0;
   c.beta_a = ba.Value(r.x) + alpha * kEta / channels;
@@ -585,13 +643,17 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
   double best_alpha = 0.0;
   int best_k = -1;
   std::vector<double> grid(static_cast<size_t>(o.alpha_grid));
-  const double la = std::log(o.alpha_min), lb = std::log(o.alpha_max);
+  // dV/dt <= -alpha V needs alpha < 2 sigma at every vertex (sigma its stability margin).
+  const double hi = std::min(o.alpha_max, 1.98 * spec.sigma), lo = std::max(o.alpha_min * spec.sigma, 1e-12);
+  if (!(hi > lo)) return best;
+  const double la = std::log(lo), lb = std::log(hi);
   auto eval = [&](double alpha) {
     AlphaSolve s = SolveAtAlpha(spec, alpha);
     ++*solves;
     history->emplace_back(alpha, s.ok ? s.objective : std::numeric_limits<double>::infinity());
     return s;
   };
+  int grid_size = o.alpha_grid;
   for (int k = 0; k < o.alpha_grid; ++k) {
     grid[static_cast<size_t>(k)] = std::exp(la + (lb - la) * k / (o.alpha_grid - 1));
     AlphaSolve s = eval(grid[static_cast<size_t>(k)]);
@@ -600,11 +662,17 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
       best_alpha = grid[static_cast<size_t>(k)];
       best_k = k;
     }
+    // Feasible alphas form an interval: past the first failure after a success, none is.
+    if (!s.ok && best_k >= 0) {
+      grid_size = k + 1;
+      break;
+    }
   }
+  grid.resize(static_cast<size_t>(grid_size));
   if (best_k < 0) return best;
   // Golden section on log alpha in the bracket of the best grid point.
   double a = std::log(grid[static_cast<size_t>(std::max(best_k - 1, 0))]);
-  double b = std::log(grid[static_cast<size_t>(std::min(best_k + 1, o.alpha_grid - 1))]);
+  double b = std::log(grid[static_cast<size_t>(std::min(best_k + 1, grid_size - 1))]);
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
   AlphaSolve s1 = eval(std::exp(x1)), s2 = eval(std::exp(x2));
@@ -715,7 +783,10 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   c.controller = ctl;
   c.scale = o.scale;
   c.fzlmi_version = Version();
+  const auto t_start = std::chrono::steady_clock::now();
   const EnclosedPremises prem = reuse ? *reuse : EnclosePremises(envelope, ctl, o.enclosure);
+  if (std::getenv("FZLMI_ENVELOPE_DEBUG"))
+    std::fprintf(stderr, "enclosures %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   c.premises = prem.list;
   c.cells = prem.cells;
   c.d_min = prem.d_min;
@@ -735,6 +806,15 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   spec.q0 = prem.q0;
   spec.max_iterations = o.max_iterations;
   spec.room = c.room;
+  spec.T = BalancingScale(dyn, vertices, o.scale);
+  int worst_vertex = -1;
+  spec.sigma = StabilityMargin(dyn, vertices, o.scale, &worst_vertex);
+  if (!(spec.sigma > 0)) {
+    std::ostringstream os;
+    os << "the error dynamics are not stable at vertex " << worst_vertex << " of the enclosed (G, D) set (largest real part of an eigenvalue "
+       << -spec.sigma << "): no ellipsoid can be invariant";
+    c.findings.push_back(os.str());
+  }
   const int N = dyn.size;
   spec.z0_lo.resize(N);
   spec.z0_hi.resize(N);
@@ -751,7 +831,10 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   AlphaSolve inv = SearchAlpha(spec, o, &c.alpha_history, &c.lmi_solves);
   if (inv.ok) {
     c.invariant = inv.claim;
+    const auto tv = std::chrono::steady_clock::now();
     CompleteClaim(dyn, vertices, o.scale, prem.a0, prem.q0, ctl, &c.invariant);
+    if (std::getenv("FZLMI_ENVELOPE_DEBUG"))
+      std::fprintf(stderr, "verification %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count());
     const double v0 = internal::MaxOverBoxVertices(c.invariant.P, spec.z0_lo, spec.z0_hi);
     c.initial_set_contained = v0 <= 1.0;
     double ratio = 0.0;

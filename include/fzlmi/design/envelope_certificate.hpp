@@ -145,10 +145,12 @@ struct EnvelopeCertifyOptions {
   /// A factor on E = G D - I (a diagnostic only: a scale != 1 is never certified).
   double scale = 1.0;
   robot::EnclosureOptions enclosure;
-  /// alpha is searched on a log grid in [alpha_min, alpha_max] then refined (golden section).
-  double alpha_min = 1e-2, alpha_max = 1e3;
-  int alpha_grid = 12;
-  int alpha_refine = 10;
+  /// alpha is searched on a log grid in [alpha_min sigma, min(alpha_max, 1.98 sigma)], sigma
+  /// the smallest stability margin over the vertices (alpha < 2 sigma is necessary), then
+  /// refined by golden section.
+  double alpha_min = 1e-3, alpha_max = 1e4;
+  int alpha_grid = 8;
+  int alpha_refine = 6;
   /// Each vertex block is asked to be <= -margin_tolerance * scale_of_block (so that the
   /// rigorous verification has room).
   double lmi_margin = 1e-7;
