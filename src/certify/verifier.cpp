@@ -405,7 +405,7 @@ std::unique_ptr<Verifier::Prepared> Verifier::Prepare(int index, RunTrace* trace
   const auto& fz = p->loop->fuzzy();
   p->y0 = p->loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
                              Eigen::VectorXd::Constant(fz.total_f_rules(), sc.simulation.initial.theta_f),
-                             Eigen::VectorXd::Constant(fz.total_g_rules(), sc.simulation.initial.theta_g));
+                             sc.simulation.initial.StackedThetaG(fz));
   // z(0) = (x-bar(0), e(0)) or e(0).
   double qr[2], qdr[2], qddr[2];
   sc.simulation.reference.Evaluate(0.0, qr, qdr, qddr);

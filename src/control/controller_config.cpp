@@ -1,8 +1,10 @@
 #include "fzlmi/control/controller_config.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "fzlmi/core/error.hpp"
 
@@ -41,10 +43,65 @@ bool ControllerConfig::IsValid(std::string* why) const {
   if (!K.allFinite() || !L.allFinite() || !Q.allFinite() || !Q0.allFinite()) return fail("entries must be finite");
   for (double v : {gamma1, gamma2, f_M, g_m, g_M})
     if (!std::isfinite(v) || !(v > 0.0)) return fail("gamma1, gamma2, f_M, g_m, g_M must be finite and > 0");
-  if (!(g_m < g_M)) return fail("g_m must be < g_M");
+  if (!(g_m <= g_M)) return fail("g_m must be <= g_M");
+  if (g_m_joint.size() != g_M_joint.size() || (g_m_joint.size() != 0 && g_m_joint.size() != n))
+    return fail("g_m_joint and g_M_joint must both be empty or have one entry per joint");
+  for (int i = 0; i < n; ++i) {
+    const double lo = GLower(i), hi = GUpper(i);
+    std::ostringstream os;
+    os << "joint " << i + 1 << ": ";
+    if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo > 0.0)) {
+      os << "g_m," << i + 1 << " and g_M," << i + 1 << " must be finite and > 0";
+      return fail(os.str());
+    }
+    if (!(lo <= hi)) {
+      os << "g_m," << i + 1 << " = " << lo << " must be <= g_M," << i + 1 << " = " << hi;
+      return fail(os.str());
+    }
+  }
+  if (g_m_joint.size() != 0 && (g_m != g_m_joint.minCoeff() || g_M != g_M_joint.maxCoeff()))
+    return fail("g_m and g_M must be the smallest and the largest of the per-joint bounds g_m_joint, g_M_joint "
+                "(set them together with SetGBounds)");
+  if (theta_g_bound == ThetaGBound::kFrobenius) {
+    if (PerJointGBounds())
+      return fail("theta_g_bound = frobenius bounds |Theta_g| of all joints together: every joint's bounds must be "
+                  "[g_m, g_M]");
+    if (!(g_m < g_M)) return fail("g_m must be < g_M (theta_g_bound = frobenius)");
+  }
   if (!IsSpd(Q)) return fail("Q must be symmetric positive definite");
   if (!IsSpd(Q0)) return fail("Q0 must be symmetric positive definite");
   return true;
+}
+
+Eigen::VectorXd ControllerConfig::GLowerJoints() const {
+  Eigen::VectorXd v(std::max(n, 0));
+  for (int i = 0; i < v.size(); ++i) v(i) = GLower(i);
+  return v;
+}
+
+Eigen::VectorXd ControllerConfig::GUpperJoints() const {
+  Eigen::VectorXd v(std::max(n, 0));
+  for (int i = 0; i < v.size(); ++i) v(i) = GUpper(i);
+  return v;
+}
+
+bool ControllerConfig::PerJointGBounds() const {
+  for (int i = 0; i < n; ++i)
+    if (GLower(i) != g_m || GUpper(i) != g_M) return true;
+  return false;
+}
+
+void ControllerConfig::SetGBounds(double lower, double upper) {
+  SetGBounds(Eigen::VectorXd::Constant(std::max(n, 1), lower), Eigen::VectorXd::Constant(std::max(n, 1), upper));
+}
+
+void ControllerConfig::SetGBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  if (lower.size() != n || upper.size() != n || n < 1)
+    throw InputError("controller: per-joint bounds g_m, g_M need one entry per joint (" + std::to_string(n) + ")");
+  g_m_joint = lower;
+  g_M_joint = upper;
+  g_m = lower.minCoeff();
+  g_M = upper.maxCoeff();
 }
 
 ControllerMatrices BuildControllerMatrices(const ControllerConfig& c, bool need_observer) {
@@ -106,6 +163,31 @@ Eigen::MatrixXd ReadGainRows(const io::ConfigNode& node, int n) {
   return M;
 }
 
+// g_m or g_M: a number (every joint) or a list of n numbers (one per joint), each > 0.
+Eigen::VectorXd ReadJointBounds(const io::ConfigNode& node, int n) {
+  const std::string forms = "expected a number (every joint) or a list of " + std::to_string(n) +
+                            " numbers (one per joint)";
+  if (node.IsScalar()) {
+    const double v = node.AsNumber();
+    if (!(v > 0.0)) node.Fail("must be > 0");
+    return Eigen::VectorXd::Constant(n, v);
+  }
+  if (!node.IsList()) node.Fail(forms);
+  const std::vector<io::ConfigNode> el = node.Elements();
+  if (static_cast<int>(el.size()) != n) node.Fail(forms + ", got a list of " + std::to_string(el.size()));
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) {
+    v(i) = el[static_cast<std::size_t>(i)].AsNumber();
+    if (!(v(i) > 0.0)) el[static_cast<std::size_t>(i)].Fail("joint " + std::to_string(i + 1) + ": must be > 0");
+  }
+  return v;
+}
+
+// Where joint i's value of a bound key sits: the list element, or the number itself.
+io::ConfigNode JointNode(const io::ConfigNode& node, int i) {
+  return node.IsList() ? node.Elements()[static_cast<std::size_t>(i)] : node;
+}
+
 }  // namespace
 
 ControllerConfig ReadControllerConfig(const io::ConfigNode& node, int n) {
@@ -119,15 +201,33 @@ ControllerConfig ReadControllerConfig(const io::ConfigNode& node, int n) {
   c.gamma1 = node.Positive("gamma1");
   c.gamma2 = node.Positive("gamma2");
   c.f_M = node.Positive("f_M");
-  c.g_m = node.Positive("g_m");
-  c.g_M = node.Positive("g_M");
-  if (!(c.g_m < c.g_M)) node["g_M"].Fail("must be > g_m");
+  const io::ConfigNode gm = node["g_m"], gM = node["g_M"];
+  const Eigen::VectorXd lower = ReadJointBounds(gm, n), upper = ReadJointBounds(gM, n);
   c.projection = node.Choice("projection", {"standard", "printed"}, "standard") == "printed"
                      ? ProjectionForm::kPrinted
                      : ProjectionForm::kStandard;
   c.theta_g_bound = node.Choice("theta_g_bound", {"elementwise", "frobenius"}, "elementwise") == "frobenius"
                         ? ThetaGBound::kFrobenius
                         : ThetaGBound::kElementwise;
+  const bool frobenius = c.theta_g_bound == ThetaGBound::kFrobenius;
+  for (const io::ConfigNode* b : {&gm, &gM})
+    if (frobenius && b->IsList())
+      b->Fail("a per-joint list needs theta_g_bound: elementwise (the Frobenius reading bounds |Theta_g| of all joints "
+              "together: give one number)");
+  for (int i = 0; i < n; ++i) {
+    // Equal bounds fix joint i's estimate (element-wise reading); the Frobenius set
+    // {elements >= g_m, |Theta_g| <= g_M} needs g_m < g_M.
+    if (frobenius ? lower(i) < upper(i) : lower(i) <= upper(i)) continue;
+    std::ostringstream os;
+    if (gm.IsScalar() && gM.IsScalar()) {
+      os << "must be " << (frobenius ? "> g_m (theta_g_bound: frobenius)" : ">= g_m") << " = " << lower(i);
+    } else {
+      os << "joint " << i + 1 << ": g_M," << i + 1 << " = " << upper(i) << " must be >= g_m," << i + 1 << " = "
+         << lower(i);
+    }
+    JointNode(gM, i).Fail(os.str());
+  }
+  c.SetGBounds(lower, upper);
   std::string why;
   if (!c.IsValid(&why)) node.Fail(why);
   // Stability of the PD loop and of the observer, reported at the keys that set them.

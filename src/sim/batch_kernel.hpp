@@ -42,7 +42,9 @@ struct BatchLanes {
   const fuzzy::GaussianPartition* partition[4][kLanes];  // the general path, for a non-finite z
   M4 f_extra_is_qd2[2];  // f_i's third input is qd2 (variable 3), else qd1 (variable 2)
   M4 observer;           // (37): the controller sees qd-hat
-  V4 neg_gamma1, neg_gamma2, gamma1, f_M, f_ball, g_m, g_M, box_lo, box_hi;
+  V4 neg_gamma1, neg_gamma2, gamma1, f_M, f_ball;
+  // Joint i's box [g_m[i], g_M[i]] (ControllerConfig::GLower/GUpper) and its boundary tests.
+  V4 g_m[2], g_M[2], box_lo[2], box_hi[2];
   M4 standard;  // ProjectionForm::kStandard
   V4 K[2][2], L[2][2], btp[2][4];
 };
@@ -263,7 +265,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     nf2 += ReduxLanes<kBatchF, P>(tf + kBatchF * i, tf + kBatchF * i);
     wf_theta += s[i] * acc;
     const V4 g = ReduxLanes<kBatchG, P>(tg + kBatchG * i, psi);
-    const V4 gh = Sel(g < c.g_m, c.g_m, Sel(c.g_M < g, c.g_M, g));  // std::clamp
+    const V4 gh = Sel(g < c.g_m[i], c.g_m[i], Sel(c.g_M[i] < g, c.g_M[i], g));  // std::clamp
     u[i] = (((-acc + r.qdd[i]) + c.K[i][0] * eu[2 * i]) + c.K[i][1] * eu[2 * i + 1]) / gh;
     if (with_sample) {
       out->f_hat[i] = acc;
@@ -283,7 +285,7 @@ FZLMI_LANES_INLINE void RhsLanes(const BatchLanes& c, const BatchRef& r, const V
     for (int k = 0; k < kBatchG; ++k) {
       const V4 v = cg * psi[k];
       const V4 th = tg[kBatchG * i + k];
-      const M4 held = ((th <= c.box_lo) & (v < zero)) | ((th >= c.box_hi) & (v > zero));
+      const M4 held = ((th <= c.box_lo[i]) & (v < zero)) | ((th >= c.box_hi[i]) & (v > zero));
       dtg[kBatchG * i + k] = Sel(held, zero, v);
       if (with_sample) held_count += Sel(held, one, zero);
     }
@@ -437,16 +439,19 @@ FZLMI_LANES_INLINE int StoreLanes(const BatchLanes& c, V4* __restrict work, doub
     for (int k = 0; k < 2 * kBatchF; ++k) tf[k] = scale_back ? tf[k] * scale : tf[k];
     worst = scale_back ? norm - c.f_M : zero;
   }
-  // The box: max over k of max(g_m - theta, theta - g_M), then the clamp (finite values: max
-  // and min are exact, in any order).
-  V4 box = c.g_m - tg[0];
-  for (int k = 0; k < 2 * kBatchG; ++k) {
-    const V4 lo = c.g_m - tg[k], hi = tg[k] - c.g_M;
-    const V4 e = lo > hi ? lo : hi;
-    box = e > box ? e : box;
-    const V4 up = tg[k] < c.g_m ? c.g_m : tg[k];
-    const V4 clamped = up > c.g_M ? c.g_M : up;
-    tg[k] = bad ? tg[k] : clamped;
+  // The boxes: max over k of max(g_m,i - theta, theta - g_M,i) with i joint k's, then the
+  // clamp (finite values: max and min are exact, in any order).
+  V4 box = c.g_m[0] - tg[0];
+  for (int i = 0; i < 2; ++i) {
+    const V4 gm = c.g_m[i], gM = c.g_M[i];
+    for (int k = kBatchG * i; k < kBatchG * (i + 1); ++k) {
+      const V4 lo = gm - tg[k], hi = tg[k] - gM;
+      const V4 e = lo > hi ? lo : hi;
+      box = e > box ? e : box;
+      const V4 up = tg[k] < gm ? gm : tg[k];
+      const V4 clamped = up > gM ? gM : up;
+      tg[k] = bad ? tg[k] : clamped;
+    }
   }
   const V4 result = worst > box ? worst : box;
   FromLanes(work, y_lanes);

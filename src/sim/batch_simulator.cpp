@@ -110,10 +110,12 @@ BatchLanes MakeLanes(ClosedLoop<2>* const* loops) {
     c.gamma1[l] = k.gamma1;
     c.f_M[l] = k.f_M;
     c.f_ball[l] = k.f_M * k.f_M * (1.0 - control::kBoundaryTolerance);
-    c.g_m[l] = k.g_m;
-    c.g_M[l] = k.g_M;
-    c.box_lo[l] = k.g_m * (1.0 + control::kBoundaryTolerance);
-    c.box_hi[l] = k.g_M * (1.0 - control::kBoundaryTolerance);
+    for (int i = 0; i < 2; ++i) {  // as ClosedLoop's g_lo_, g_hi_, box_lo_, box_hi_
+      c.g_m[i][l] = k.GLower(i);
+      c.g_M[i][l] = k.GUpper(i);
+      c.box_lo[i][l] = k.GLower(i) * (1.0 + control::kBoundaryTolerance);
+      c.box_hi[i][l] = k.GUpper(i) * (1.0 - control::kBoundaryTolerance);
+    }
     c.standard[l] = k.projection == control::ProjectionForm::kStandard ? -1 : 0;
     const auto& btp = loop.matrices().BtP;
     for (int i = 0; i < 2; ++i) {

@@ -62,6 +62,13 @@ ClosedLoop<N>::ClosedLoop(std::shared_ptr<robot::BasicManipulator<N>> robot, fuz
   q_.setZero(n_);
   qd_.setZero(n_);
   qdd_.setZero(n_);
+  for (Vec* v : {&g_lo_, &g_hi_, &box_lo_, &box_hi_}) v->setZero(n_);
+  for (int i = 0; i < n_; ++i) {
+    g_lo_(i) = controller_.GLower(i);
+    g_hi_(i) = controller_.GUpper(i);
+    box_lo_(i) = g_lo_(i) * (1.0 + control::kBoundaryTolerance);
+    box_hi_(i) = g_hi_(i) * (1.0 - control::kBoundaryTolerance);
+  }
   specialisable_ = N == 2 && fuzzy_.two_joint_layout();
   specialised_ = specialisable_;
 }
@@ -81,8 +88,18 @@ Eigen::VectorXd ClosedLoop<N>::MakeState(const Eigen::VectorXd& x0, const Eigen:
     const auto& c = controller_;
     os << "initial parameters outside the projection's set: |Theta_f(0)| = " << theta_f0.norm() << " (f_M = " << c.f_M
        << "), theta_g(0) in [" << theta_g0.minCoeff() << ", " << theta_g0.maxCoeff() << "], |Theta_g(0)| = "
-       << theta_g0.norm() << " (g_m = " << c.g_m << ", g_M = " << c.g_M
-       << ", reading: " << control::ToString(c.theta_g_bound) << ")";
+       << theta_g0.norm() << " (";
+    if (c.PerJointGBounds()) {
+      const auto& go = fuzzy_.g_offsets();
+      for (int i = 0; i < n_; ++i) {
+        const auto seg = theta_g0.segment(go[i], go[i + 1] - go[i]);
+        os << "joint " << i + 1 << ": theta_g,i(0) in [" << seg.minCoeff() << ", " << seg.maxCoeff() << "], box ["
+           << g_lo_(i) << ", " << g_hi_(i) << "]; ";
+      }
+    } else {
+      os << "g_m = " << c.g_m << ", g_M = " << c.g_M << ", ";
+    }
+    os << "reading: " << control::ToString(c.theta_g_bound) << ")";
     throw InputError(os.str());
   }
   return y;
@@ -94,8 +111,16 @@ bool ClosedLoop<N>::ParametersInSet(const Eigen::VectorXd& y, double tol) const 
   const auto tf = y.segment(theta_f_offset(), fuzzy_.total_f_rules());
   const auto tg = y.segment(theta_g_offset(), fuzzy_.total_g_rules());
   if (tf.norm() > c.f_M * (1.0 + tol)) return false;
+  if (c.theta_g_bound == control::ThetaGBound::kElementwise) {
+    const auto& go = fuzzy_.g_offsets();
+    for (int i = 0; i < n_; ++i) {
+      const auto tgi = tg.segment(go[i], go[i + 1] - go[i]);
+      if (tgi.size() == 0) continue;
+      if (tgi.minCoeff() < g_lo_(i) * (1.0 - tol) || tgi.maxCoeff() > g_hi_(i) * (1.0 + tol)) return false;
+    }
+    return true;
+  }
   if (tg.minCoeff() < c.g_m * (1.0 - tol)) return false;
-  if (c.theta_g_bound == control::ThetaGBound::kElementwise) return tg.maxCoeff() <= c.g_M * (1.0 + tol);
   return tg.norm() <= c.g_M * (1.0 + tol);
 }
 
@@ -105,8 +130,8 @@ double ClosedLoop<N>::Restore(Eigen::VectorXd* y) const {
   if (specialised_ && c.theta_g_bound == control::ThetaGBound::kElementwise) {
     // RestoreNormBall and RestoreBox with the sizes known: |theta_f| summed in Eigen's order,
     // the box as a clamp (y is finite here: Simulate checks divergence first, and for finite
-    // values max/min give exactly the branches' results).
-    constexpr int kF = 54, kG = 18;
+    // values max/min give exactly the branches' results), joint by joint.
+    constexpr int kF = 54, kG = 9;
     double* tf = y->data() + 8;
     const double norm = std::sqrt(internal::SquaredNormInEigenOrder<kF>(tf));
     double worst = 0.0;
@@ -115,18 +140,24 @@ double ClosedLoop<N>::Restore(Eigen::VectorXd* y) const {
       for (int k = 0; k < kF; ++k) tf[k] *= scale;
       worst = norm - c.f_M;
     }
-    Eigen::Map<Eigen::Array<double, kG, 1>> tg(y->data() + 8 + kF);
-    const double box = (c.g_m - tg).max(tg - c.g_M).maxCoeff();
-    tg = tg.max(c.g_m).min(c.g_M);
-    return std::max(worst, box);
+    for (int i = 0; i < 2; ++i) {
+      Eigen::Map<Eigen::Array<double, kG, 1>> tg(y->data() + 8 + kF + kG * i);
+      const double lo = g_lo_(i), hi = g_hi_(i);
+      worst = std::max(worst, (lo - tg).max(tg - hi).maxCoeff());
+      tg = tg.max(lo).min(hi);
+    }
+    return worst;
   }
   auto tf = y->segment(theta_f_offset(), fuzzy_.total_f_rules());
   auto tg = y->segment(theta_g_offset(), fuzzy_.total_g_rules());
   double worst = control::RestoreNormBall(c.f_M, tf);
-  if (c.theta_g_bound == control::ThetaGBound::kElementwise)
-    worst = std::max(worst, control::RestoreBox(c.g_m, c.g_M, tg));
-  else
+  if (c.theta_g_bound == control::ThetaGBound::kElementwise) {
+    const auto& go = fuzzy_.g_offsets();
+    for (int i = 0; i < n_; ++i)
+      worst = std::max(worst, control::RestoreBox(g_lo_(i), g_hi_(i), tg.segment(go[i], go[i + 1] - go[i])));
+  } else {
     worst = std::max(worst, control::RestoreFrobeniusWithLowerBound(c.g_m, c.g_M, tg));
+  }
   return worst;
 }
 
@@ -195,9 +226,10 @@ void ClosedLoop<N>::DerivativeGeneral(double t, const Eigen::VectorXd& y, Eigen:
     const double g =
         Eigen::Map<const Eigen::VectorXd>(theta_g + go[i], gl).dot(Eigen::Map<const Eigen::VectorXd>(psi + go[i], gl));
     s.g_hat_raw(i) = g;
-    // Keep the estimate in [g_m, g_M] so the inverse of (9)/(37) exists (with the normalised
-    // basis and the element-wise bound it already is; the clamp guards the other readings).
-    s.g_hat(i) = std::clamp(g, c.g_m, c.g_M);
+    // Keep the estimate in joint i's [g_m,i, g_M,i] so the inverse of (9)/(37) exists (with
+    // the normalised basis and the element-wise bound it already is, up to the rounding of
+    // sum psi = 1; the clamp guards the other readings).
+    s.g_hat(i) = std::clamp(g, g_lo_(i), g_hi_(i));
     if (s.g_hat(i) != g) ++s.g_hat_clamped;
     // (9)/(37): u_i = [theta_g,i^T psi_i]^-1 (-theta_f,i^T phi_i + qdd_r,i + K_i e_i).
     s.u(i) = (-acc + s.qdd_r(i) + K_(i, 0) * e_used(2 * i) + K_(i, 1) * e_used(2 * i + 1)) / s.g_hat(i);
@@ -210,8 +242,8 @@ void ClosedLoop<N>::DerivativeGeneral(double t, const Eigen::VectorXd& y, Eigen:
   // Theta_g: -gamma2 W_g, then the element-wise box, or (12) and (14).
   s.g_clipped = 0;
   if (c.theta_g_bound == control::ThetaGBound::kElementwise) {
-    const double lo = c.g_m * (1.0 + control::kBoundaryTolerance), hi = c.g_M * (1.0 - control::kBoundaryTolerance);
     for (int i = 0; i < n; ++i) {
+      const double lo = box_lo_(i), hi = box_hi_(i);  // joint i's box
       const double cg = -c.gamma2 * s.s(i) * s.u(i);
       for (int k = go[i]; k < go[i + 1]; ++k) {
         const double v = cg * psi[k];
@@ -315,7 +347,7 @@ void ClosedLoop<N>::DerivativeTwoLink(double t, const Eigen::VectorXd& y, Eigen:
       wf_theta += s.s(i) * acc;
       const double g = internal::DotInEigenOrder<kG>(theta_g + kG * i, psi + kG * i);
       s.g_hat_raw(i) = g;
-      s.g_hat(i) = std::clamp(g, c.g_m, c.g_M);
+      s.g_hat(i) = std::clamp(g, g_lo_(i), g_hi_(i));
       if (s.g_hat(i) != g) ++s.g_hat_clamped;
       s.u(i) = (-acc + s.qdd_r(i) + K_(i, 0) * e_used(2 * i) + K_(i, 1) * e_used(2 * i + 1)) / s.g_hat(i);
     }
@@ -325,11 +357,10 @@ void ClosedLoop<N>::DerivativeTwoLink(double t, const Eigen::VectorXd& y, Eigen:
       for (int k = 0; k < 2 * kF; ++k) dtf[k] += fcoef * theta_f[k];
     s.g_clipped = 0;
     if (c.theta_g_bound == control::ThetaGBound::kElementwise) {
-      const double lo = c.g_m * (1.0 + control::kBoundaryTolerance), hi = c.g_M * (1.0 - control::kBoundaryTolerance);
       int clipped = 0;
       for (int i = 0; i < 2; ++i) {
         const double cg = -c.gamma2 * s.s(i) * s.u(i);
-        clipped += internal::BoxHeldUpdate<kG>(theta_g + kG * i, psi + kG * i, cg, lo, hi, dtg + kG * i);
+        clipped += internal::BoxHeldUpdate<kG>(theta_g + kG * i, psi + kG * i, cg, box_lo_(i), box_hi_(i), dtg + kG * i);
       }
       s.g_clipped = clipped;
     } else {

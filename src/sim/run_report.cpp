@@ -66,15 +66,19 @@ std::string RunSummaryJson(const Scenario& sc, const ClosedLoop<2>& loop, const 
       {"projection", control::ToString(ctl.projection)},
       {"theta_g_bound", control::ToString(ctl.theta_g_bound)},
       {"theta_g0_reading",
-       "every element of theta_g,i equals simulation.initial.theta_g, so g_hat_ii(0) = that value with the normalised "
-       "basis"},
+       "every element of theta_g,i equals simulation.initial.theta_g (joint i's entry when it is a list), so "
+       "g_hat_ii(0) = that value with the normalised basis"},
       {"theta_f0", sim.initial.theta_f},
-      {"theta_g0", sim.initial.theta_g},
+      {"theta_g0", sim.initial.theta_g_joint.size() ? nlohmann::ordered_json(Vec(sim.initial.theta_g_joint))
+                                                     : nlohmann::ordered_json(sim.initial.theta_g)},
       {"gamma1", ctl.gamma1},
       {"gamma2", ctl.gamma2},
       {"f_M", ctl.f_M},
       {"g_m", ctl.g_m},
       {"g_M", ctl.g_M},
+      {"g_bounds_per_joint", ctl.PerJointGBounds()},
+      {"g_m_joint", Vec(ctl.GLowerJoints())},
+      {"g_M_joint", Vec(ctl.GUpperJoints())},
       {"f_projection_active_samples", m.f_projection_samples},
       {"g_bound_active_samples", m.g_clip_samples},
       {"g_hat_clamped_samples", m.g_hat_clamp_samples},

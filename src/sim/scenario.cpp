@@ -1,5 +1,6 @@
 #include "fzlmi/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -66,11 +67,34 @@ SimulationConfig ReadSimulationConfig(const std::optional<io::ConfigNode>& secti
     c.initial.x = ReadVectorOr(*init, "x", x0_default, 2 * n);
     c.initial.x_hat = ReadVectorOr(*init, "x_hat", xh0_default, 2 * n);
     c.initial.theta_f = init->Number("theta_f", c.initial.theta_f);
-    c.initial.theta_g = init->Number("theta_g", c.initial.theta_g);
+    if (auto tg = init->Find("theta_g")) {
+      if (tg->IsList()) {
+        const std::vector<io::ConfigNode> el = tg->Elements();
+        if (static_cast<int>(el.size()) != n)
+          tg->Fail("expected a number (every joint) or a list of " + std::to_string(n) +
+                   " numbers (one per joint), got a list of " + std::to_string(el.size()));
+        c.initial.theta_g_joint.resize(n);
+        for (int i = 0; i < n; ++i) c.initial.theta_g_joint(i) = el[static_cast<std::size_t>(i)].AsNumber();
+      } else if (tg->IsScalar()) {
+        c.initial.theta_g = tg->AsNumber();
+      } else {
+        tg->Fail("expected a number (every joint) or a list of " + std::to_string(n) + " numbers (one per joint)");
+      }
+    }
   } else if (n != 2) {
     s.Fail("missing required key 'initial' (no default initial state for n != 2)");
   }
   return c;
+}
+
+Eigen::VectorXd InitialState::StackedThetaG(const fuzzy::FuzzyRuleBases& bases) const {
+  if (theta_g_joint.size() != 0 && theta_g_joint.size() != bases.joints())
+    throw InputError("initial state: theta_g(0) has " + std::to_string(theta_g_joint.size()) +
+                     " per-joint values for " + std::to_string(bases.joints()) + " joints");
+  Eigen::VectorXd v(bases.total_g_rules());
+  const auto& go = bases.g_offsets();
+  for (int i = 0; i < bases.joints(); ++i) v.segment(go[i], go[i + 1] - go[i]).setConstant(ThetaG(i));
+  return v;
 }
 
 namespace {
@@ -87,16 +111,28 @@ void CheckInitialParameters(const Scenario& sc, const io::ConfigNode& root) {
     if (in && in->Find(key)) (*in)[key].Fail(msg);
     root["controller"].Fail(msg);
   };
+  // Joint i's theta_g value: the list element when theta_g is a list, else the key.
+  auto fail_theta_g = [&](int i, const std::string& msg) {
+    if (in && in->Find("theta_g") && (*in)["theta_g"].IsList())
+      (*in)["theta_g"].Elements()[static_cast<std::size_t>(i)].Fail(msg);
+    fail_at("theta_g", msg);
+  };
+  const int n = c.n;
   std::ostringstream os;
   if (std::abs(init.theta_f) * std::sqrt(fr) > c.f_M) {
     os << "theta_f(0) = " << init.theta_f << " in every element gives |Theta_f(0)| = " << std::abs(init.theta_f) * std::sqrt(fr)
        << " > f_M = " << c.f_M;
     fail_at("theta_f", os.str());
   }
+  if (init.theta_g_joint.size() != 0 && init.theta_g_joint.size() != n)
+    fail_at("theta_g", "theta_g(0) needs one entry per joint (" + std::to_string(n) + ")");
   if (c.theta_g_bound == control::ThetaGBound::kElementwise) {
-    if (init.theta_g < c.g_m || init.theta_g > c.g_M) {
-      os << "theta_g(0) = " << init.theta_g << " is outside [g_m, g_M] = [" << c.g_m << ", " << c.g_M << "]";
-      fail_at("theta_g", os.str());
+    for (int i = 0; i < n; ++i) {
+      const double t = init.ThetaG(i), lo = c.GLower(i), hi = c.GUpper(i);
+      if (t >= lo && t <= hi) continue;
+      os << "joint " << i + 1 << ": theta_g(0) = " << t << " is outside joint " << i + 1 << "'s [g_m," << i + 1
+         << ", g_M," << i + 1 << "] = [" << lo << ", " << hi << "]";
+      fail_theta_g(i, os.str());
     }
     return;
   }
@@ -105,8 +141,20 @@ void CheckInitialParameters(const Scenario& sc, const io::ConfigNode& root) {
        << gr << ") = " << c.g_m * std::sqrt(gr) << " >= g_M = " << c.g_M << "; paper-notes 3b)";
     root["controller"]["theta_g_bound"].Fail(os.str());
   }
-  const double norm0 = init.theta_g * std::sqrt(gr);
-  if (init.theta_g < c.g_m || norm0 > c.g_M) {
+  double sq0 = 0.0, min0 = init.ThetaG(0);
+  for (int i = 0; i < n; ++i) {
+    sq0 += rb.g_rules(i) * init.ThetaG(i) * init.ThetaG(i);
+    min0 = std::min(min0, init.ThetaG(i));
+  }
+  const bool per_joint = init.theta_g_joint.size() != 0;
+  const double norm0 = per_joint ? std::sqrt(sq0) : init.theta_g * std::sqrt(gr);
+  if (per_joint && (min0 < c.g_m || norm0 > c.g_M)) {
+    os << "theta_g(0) per joint gives |Theta_g(0)| = " << norm0 << " and a smallest element " << min0
+       << "; theta_g_bound = frobenius needs every element >= g_m = " << c.g_m << " and |Theta_g| <= g_M = " << c.g_M
+       << " (paper-notes 3b)";
+    fail_at("theta_g", os.str());
+  }
+  if (!per_joint && (init.theta_g < c.g_m || norm0 > c.g_M)) {
     os << "theta_g(0) = " << init.theta_g << " in every element gives |Theta_g(0)| = " << norm0
        << "; theta_g_bound = frobenius needs every element >= g_m = " << c.g_m << " and |Theta_g| <= g_M = " << c.g_M
        << ", i.e. theta_g(0) in [" << c.g_m << ", " << c.g_M / std::sqrt(gr)
@@ -142,7 +190,7 @@ BuiltScenario BuildScenario(const Scenario& sc) {
   try {
     b.y0 = b.loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
                            Eigen::VectorXd::Constant(fz.total_f_rules(), sc.simulation.initial.theta_f),
-                           Eigen::VectorXd::Constant(fz.total_g_rules(), sc.simulation.initial.theta_g));
+                           sc.simulation.initial.StackedThetaG(fz));
   } catch (const InputError& e) {
     throw InputError(std::string("key 'simulation.initial': ") + e.what());
   }

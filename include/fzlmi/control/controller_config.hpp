@@ -24,13 +24,39 @@ struct ControllerConfig {
   double gamma1 = 1.0;   ///< adaptation gain of Theta_f (11) (section 5: 1)
   double gamma2 = 0.1;   ///< adaptation gain of Theta_g (12), (14) (section 5: 0.1)
   double f_M = 20.0;     ///< |Theta_f| <= f_M (section 5: 20)
-  double g_m = 0.5;      ///< lower bound of Theta_g (section 5: 0.5)
-  double g_M = 2.5;      ///< upper bound of Theta_g (section 5: 2.5)
+  /// The smallest lower bound of Theta_g over the joints (section 5: 0.5, every joint).
+  double g_m = 0.5;
+  /// The largest upper bound of Theta_g over the joints (section 5: 2.5, every joint).
+  double g_M = 2.5;
+  /// Per-joint bounds (paper-notes 8): under the element-wise reading every element of
+  /// theta_g,i lies in [g_m_joint(i), g_M_joint(i)], so g-hat_i = theta_g,i^T psi_i does too.
+  /// Size n, or both empty: every joint has [g_m, g_M] (a config built by hand with the
+  /// scalars only; GLower/GUpper apply that rule). ReadControllerConfig always fills them
+  /// (a number in the config fills every joint). When filled, g_m and g_M must be their
+  /// minimum and maximum (IsValid): change both together, with SetGBounds.
+  /// g_m_joint(i) == g_M_joint(i) is allowed (element-wise reading): a fixed estimate
+  /// g-hat_i = g_m_joint(i), its adaptive law held at every step (docs/simulation.md).
+  Eigen::VectorXd g_m_joint, g_M_joint;
   ProjectionForm projection = ProjectionForm::kStandard;
   ThetaGBound theta_g_bound = ThetaGBound::kElementwise;
 
+  /// The bounds of joint i's box (g_m_joint(i), g_M_joint(i), or g_m, g_M when empty).
+  double GLower(int i) const { return JointBound(g_m_joint, g_m, i); }
+  double GUpper(int i) const { return JointBound(g_M_joint, g_M, i); }
+  /// GLower(i), GUpper(i) for i = 0..n-1.
+  Eigen::VectorXd GLowerJoints() const;
+  Eigen::VectorXd GUpperJoints() const;
+  /// True when some joint's box differs from [g_m, g_M].
+  bool PerJointGBounds() const;
+  /// Every joint in [lower, upper] (fills g_m_joint, g_M_joint with n copies).
+  void SetGBounds(double lower, double upper);
+  /// Joint i in [lower(i), upper(i)] (size n each); g_m, g_M become their min and max.
+  void SetGBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+
   /// False (with the reason) for wrong sizes, non-finite entries, non-positive gains or
-  /// bounds, g_m >= g_M, Q or Q0 not symmetric positive definite.
+  /// bounds, a joint with g_m,i > g_M,i (or g_m >= g_M under the Frobenius reading, whose
+  /// set is shared by every joint and must be uniform), g_m / g_M not the min / max of the
+  /// per-joint bounds, Q or Q0 not symmetric positive definite.
   bool IsValid(std::string* why) const;
 };
 
@@ -59,7 +85,9 @@ ControllerMatrices BuildControllerMatrices(const ControllerConfig& config, bool 
 /// Reads the `controller` section for n joints. K, L, Q, Q0, gamma1, gamma2, f_M, g_m, g_M
 /// are required; `projection` (standard | printed) and `theta_g_bound`
 /// (elementwise | frobenius) default to standard and elementwise. Q and Q0 may be a number
-/// (times the identity) or a 2n x 2n matrix.
+/// (times the identity) or a 2n x 2n matrix. g_m and g_M may each be a number (every joint)
+/// or a list of n numbers (per joint; refused with theta_g_bound: frobenius); every joint
+/// needs 0 < g_m,i <= g_M,i (equal: a fixed estimate; frobenius needs g_m < g_M).
 ControllerConfig ReadControllerConfig(const io::ConfigNode& controller, int n);
 
 /// A = blkdiag([[0,1],[0,0]]), B = blkdiag([0;1]), C = blkdiag([1 0]) for n joints.

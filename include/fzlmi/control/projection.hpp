@@ -30,6 +30,13 @@ enum class ThetaGBound { kElementwise, kFrobenius };
 const char* ToString(ProjectionForm f);
 const char* ToString(ThetaGBound b);
 
+/// The bound of joint i of a per-joint bound vector (paper-notes 8: [g_m,i, g_M,i] around
+/// each g_ii): per_joint(i), or `every_joint` when `per_joint` is empty (a config built by
+/// hand with the one scalar pair). The one place that rule is written.
+inline double JointBound(const Eigen::VectorXd& per_joint, double every_joint, Eigen::Index i) {
+  return per_joint.size() == 0 ? every_joint : per_joint(i);
+}
+
 /// Relative tolerance of the boundary tests |Theta| >= M and theta_ij <= g_m: the discrete
 /// restoration puts parameters exactly on the boundary, up to rounding.
 inline constexpr double kBoundaryTolerance = 1e-12;

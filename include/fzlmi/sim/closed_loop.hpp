@@ -45,7 +45,7 @@ struct ClosedLoopSample {
   Vec u;           ///< applied torque of (9)/(37)
   Vec f_hat;       ///< theta_f,i^T phi_i
   Vec g_hat_raw;   ///< theta_g,i^T psi_i
-  Vec g_hat;       ///< g_hat_raw kept in [g_m, g_M] (what (9)/(37) divide by)
+  Vec g_hat;       ///< g_hat_raw kept in joint i's [g_m,i, g_M,i] (what (9)/(37) divide by)
   Vec s;           ///< B^T P e_used: W_f,i = s_i phi_i^T, W_g,i = s_i u_i psi_i^T
   const double* theta_f = nullptr;  ///< stacked theta_f,i (points into y)
   const double* theta_g = nullptr;  ///< stacked theta_g,i (points into y)
@@ -55,7 +55,7 @@ struct ClosedLoopSample {
   robot::ModelTerms<N> robot;           ///< M, c, g, tau_c, tau_d and F, G, d of (2) at the true (q, qd)
   bool f_projection_active = false;     ///< the second line of (11) acted
   int g_clipped = 0;                    ///< elements of theta_g held by their bound ((12)/(14))
-  int g_hat_clamped = 0;                ///< joints whose g_hat_raw left [g_m, g_M]
+  int g_hat_clamped = 0;                ///< joints whose g_hat_raw left their [g_m,i, g_M,i]
 
   Eigen::Map<const Eigen::VectorXd> ThetaF() const { return {theta_f, theta_f_size}; }
   Eigen::Map<const Eigen::VectorXd> ThetaG() const { return {theta_g, theta_g_size}; }
@@ -104,7 +104,8 @@ class ClosedLoop {
   /// Discrete-time projection after an accepted step (projection.hpp). Returns the largest
   /// violation found before restoring (0 when y was inside the sets).
   double Restore(Eigen::VectorXd* y) const;
-  /// True when theta_f, theta_g of y satisfy the bounds (with relative tolerance `tol`).
+  /// True when theta_f, theta_g of y satisfy the bounds (with relative tolerance `tol`):
+  /// element-wise reading, every element of theta_g,i in joint i's [g_m,i, g_M,i].
   bool ParametersInSet(const Eigen::VectorXd& y, double tol = 1e-12) const;
 
   const ClosedLoopSample<N>& sample() const { return sample_; }
@@ -132,6 +133,9 @@ class ClosedLoop {
   Eigen::VectorXd z_, wf_, wg_;  // fuzzy inputs, W_f and W_g (stacked)
   Eigen::VectorXd qr_, qdr_, qddr_;
   Vec q_, qd_, qdd_;
+  // Joint i's box [g_lo_(i), g_hi_(i)] of g-hat_i and of theta_g,i's elements (ControllerConfig's
+  // GLower/GUpper), and its boundary tests with the relative tolerance kBoundaryTolerance.
+  Vec g_lo_, g_hi_, box_lo_, box_hi_;
   double ref_t_ = std::numeric_limits<double>::quiet_NaN();  // time of the cached reference
   bool specialisable_ = false, specialised_ = false;
 };

@@ -31,6 +31,16 @@ struct InitialState {
   /// element 1 (a Euclidean norm of 1 would put every element at 1/3 < g_m = 0.5, outside
   /// the set the projection keeps; paper-notes 3b, docs/simulation.md).
   double theta_g = 1.0;
+  /// Per joint (`simulation.initial.theta_g` given as a list of n numbers): every element of
+  /// theta_g,i equals theta_g_joint(i). Empty (the config gave a number, or a scenario built
+  /// by hand): every joint has theta_g. When filled, theta_g is not used.
+  Eigen::VectorXd theta_g_joint;
+
+  /// The value of joint i's elements (theta_g_joint(i), or theta_g when it is empty).
+  double ThetaG(int i) const { return theta_g_joint.size() == 0 ? theta_g : theta_g_joint(i); }
+  /// theta_g(0) stacked for the rule bases (joint i's g_rules(i) elements equal ThetaG(i)):
+  /// what ClosedLoop::MakeState takes.
+  Eigen::VectorXd StackedThetaG(const fuzzy::FuzzyRuleBases& bases) const;
 };
 
 /// The `simulation` section.
