@@ -111,7 +111,7 @@ void WritePlots(const sim::TrajectoryRecorder<2>& rec, const std::string& what, 
     p.series.push_back(Series(rec, "norm_theta_f", "|{/Symbol Q}_f|", 0));
     p.series.push_back(Series(rec, "norm_theta_g", "|{/Symbol Q}_g|", 1));
     f.panels.push_back(p);
-    io::PlotPanel g = Panel("Fuzzy estimates of g_{11}, g_{22} (kept in [g_m, g_M])", "g-hat_{ii} (1/(kg m^2))");
+    io::PlotPanel g = Panel("Fuzzy estimates of g_{11}, g_{22} (kept in [g_{m,i}, g_{M,i}])", "g-hat_{ii} (1/(kg m^2))");
     g.series.push_back(Series(rec, "g_hat_1", "g-hat_{11}", 0));
     g.series.push_back(Series(rec, "g_hat_2", "g-hat_{22}", 1));
     f.panels.push_back(g);

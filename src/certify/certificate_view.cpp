@@ -33,6 +33,18 @@ struct Reader {
     if (!std::isfinite(d)) Fail(path, "not finite");
     return d;
   }
+  Eigen::VectorXd Vec(const json& j, const std::string& key, const std::string& path) const {
+    const json& v = At(j, key, path);
+    if (!v.is_array() || v.empty()) Fail(path, "expected a non-empty list of numbers");
+    Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number()) Fail(path, "expected numbers");
+      const double d = v[i].get<double>();
+      if (!std::isfinite(d)) Fail(path, "not finite");
+      out(static_cast<Eigen::Index>(i)) = d;
+    }
+    return out;
+  }
   Eigen::MatrixXd Mat(const json& j, const std::string& key, const std::string& path, bool empty_ok) const {
     const json& v = At(j, key, path);
     if (!v.is_array()) Fail(path, "expected a list of rows");
@@ -118,6 +130,19 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   bi.gamma1 = r.Num(in, "gamma1", "bound_inputs.gamma1");
   bi.gamma2 = r.Num(in, "gamma2", "bound_inputs.gamma2");
   bi.theta_g_elements = static_cast<int>(r.Num(in, "theta_g_elements", "bound_inputs.theta_g_elements"));
+  // Per-joint boxes (paper-notes 8): both or neither; a certificate without them has the
+  // scalar pair for every joint.
+  if (in.is_object() && (in.contains("g_m_joint") || in.contains("g_M_joint"))) {
+    bi.g_m_joint = r.Vec(in, "g_m_joint", "bound_inputs.g_m_joint");
+    bi.g_M_joint = r.Vec(in, "g_M_joint", "bound_inputs.g_M_joint");
+    if (bi.g_m_joint.size() != bi.g_M_joint.size())
+      r.Fail("bound_inputs.g_M_joint", "needs as many entries as bound_inputs.g_m_joint");
+    for (Eigen::Index i = 0; i < bi.g_m_joint.size(); ++i)
+      if (!(0.0 < bi.g_m_joint(i) && bi.g_m_joint(i) <= bi.g_M_joint(i)))
+        r.Fail("bound_inputs.g_M_joint", "joint " + std::to_string(i + 1) + ": needs 0 < g_m,i <= g_M,i");
+    if (bi.g_m_joint.minCoeff() != bi.g_m || bi.g_M_joint.maxCoeff() != bi.g_M)
+      r.Fail("bound_inputs.g_m_joint", "g_m and g_M must be the smallest and largest per-joint bounds");
+  }
   const std::string reading = r.Str(in, "theta_g_bound", "bound_inputs.theta_g_bound");
   if (reading != "elementwise" && reading != "frobenius") r.Fail("bound_inputs.theta_g_bound", "must be elementwise or frobenius");
   bi.elementwise = reading == "elementwise";

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <stdexcept>
 
 namespace fzlmi::certify {
 
@@ -27,7 +28,18 @@ bool CertifiedClaims::IsValid(std::string* why) const {
   auto fin = [](double v) { return std::isfinite(v); };
   if (!fin(e_bound) || e_bound < 0 || !fin(u_bound) || u_bound < 0) return fail("bounds on |e| and |u| must be finite and >= 0");
   if (observer && (!fin(z_bound) || z_bound < 0)) return fail("bound on |z| must be finite and >= 0");
-  if (!fin(f_M) || f_M <= 0 || !fin(g_m) || !fin(g_M) || !(0 < g_m && g_m < g_M)) return fail("projection bounds need f_M > 0 and 0 < g_m < g_M");
+  if (!fin(f_M) || f_M <= 0 || !fin(g_m) || !fin(g_M) || !(0 < g_m && g_m <= g_M))
+    return fail("projection bounds need f_M > 0 and 0 < g_m <= g_M");
+  if (!theta_g_elementwise && !(g_m < g_M)) return fail("the Frobenius reading needs g_m < g_M");
+  if (g_m_joint.size() != g_M_joint.size()) return fail("g_m_joint and g_M_joint need the same size");
+  for (Eigen::Index i = 0; i < g_m_joint.size(); ++i)
+    if (!fin(g_m_joint(i)) || !fin(g_M_joint(i)) || !(g_m <= g_m_joint(i) && g_m_joint(i) <= g_M_joint(i) &&
+                                                      g_M_joint(i) <= g_M))
+      return fail("per-joint projection bounds need g_m <= g_m,i <= g_M,i <= g_M for every joint");
+  if (!theta_g_elementwise && g_m_joint.size() != 0 &&
+      (g_m_joint.minCoeff() != g_m || g_m_joint.maxCoeff() != g_m || g_M_joint.minCoeff() != g_M ||
+       g_M_joint.maxCoeff() != g_M))
+    return fail("the Frobenius reading has one set for every joint: per-joint bounds must all be [g_m, g_M]");
   if (!fin(rate_a) || rate_a <= 0 || !fin(rate_b) || rate_b < 0 || !fin(rate_c) || rate_c < 0)
     return fail("decrease inequality needs a > 0, b >= 0, c >= 0");
   if (P_z.rows() == 0 || P_z.rows() != P_z.cols() || !P_z.allFinite()) return fail("P_z must be a finite square matrix");
@@ -84,9 +96,24 @@ void RunChecker::Observe(const CheckSample& s) {
     Record(CheckKind::kInputBound, Ratio(s.u_norm, claims_.u_bound), s.t);
   }
   Record(CheckKind::kThetaF, Ratio(s.theta_f_norm, claims_.f_M), s.t);
-  // Theta_g: the largest of the ratios of each side of its set (lower side as g_m / min).
-  double rg = Ratio(claims_.theta_g_elementwise ? s.theta_g_max : s.theta_g_norm, claims_.g_M);
-  rg = std::max(rg, Ratio(claims_.g_m, s.theta_g_min));
+  // Theta_g: the largest of the ratios of each side of its set (lower side as g_m / min),
+  // joint by joint under the element-wise reading when the sample has the joints' ranges.
+  double rg;
+  const Eigen::Index nj = s.theta_g_min_joint.size();
+  if (claims_.theta_g_elementwise && nj > 0) {
+    if (s.theta_g_max_joint.size() != nj || (claims_.g_m_joint.size() != 0 && claims_.g_m_joint.size() != nj))
+      throw std::invalid_argument("theta_g check: the sample's joint count differs from the claims'");
+    rg = Ratio(s.theta_g_max_joint(0), claims_.GUpper(0));
+    rg = std::max(rg, Ratio(claims_.GLower(0), s.theta_g_min_joint(0)));
+    for (Eigen::Index i = 1; i < nj; ++i) {
+      const int j = static_cast<int>(i);
+      rg = std::max(rg, Ratio(s.theta_g_max_joint(i), claims_.GUpper(j)));
+      rg = std::max(rg, Ratio(claims_.GLower(j), s.theta_g_min_joint(i)));
+    }
+  } else {
+    rg = Ratio(claims_.theta_g_elementwise ? s.theta_g_max : s.theta_g_norm, claims_.g_M);
+    rg = std::max(rg, Ratio(claims_.g_m, s.theta_g_min));
+  }
   Record(CheckKind::kThetaG, rg, s.t);
   if (s.has_dvdt) {
     const double z = s.z_norm;

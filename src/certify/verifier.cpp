@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/condition.hpp"
@@ -86,6 +87,8 @@ CertifiedClaims ClaimsFromCertificate(const CertificateView& c, BoundForms forms
   k.f_M = in.f_M;
   k.g_m = in.g_m;
   k.g_M = in.g_M;
+  k.g_m_joint = in.g_m_joint;
+  k.g_M_joint = in.g_M_joint;
   k.theta_g_elementwise = in.elementwise;
   k.rate_a = b.lambda / 2.0;
   if (observer) {
@@ -117,7 +120,7 @@ class CheckObserver final : public sim::SampleObserver<2> {
  public:
   CheckObserver(const CertifiedClaims& claims, const Eigen::VectorXd& z0, const CertificateView& cert,
                 const design::LoopMatrices& loop, const robot::BasicManipulator<2>* plant, bool observer, int stride,
-                RunTrace* trace, double trace_interval)
+                RunTrace* trace, double trace_interval, const std::vector<int>& g_offsets)
       : checker_(claims, z0),
         claims_(claims),
         cert_(cert),
@@ -126,7 +129,12 @@ class CheckObserver final : public sim::SampleObserver<2> {
         observer_(observer),
         stride_(stride),
         trace_(trace),
-        trace_interval_(trace_interval) {
+        trace_interval_(trace_interval),
+        g_offsets_(g_offsets) {
+    // Each joint's range of theta_g,i, for the per-joint boxes (sized once: no allocation per sample).
+    const Eigen::Index joints = static_cast<Eigen::Index>(g_offsets_.size()) - 1;
+    sample_.theta_g_min_joint.resize(joints);
+    sample_.theta_g_max_joint.resize(joints);
     P_ = cert.P;
     if (observer) P0_ = cert.P0;
     for (int i = 0; i < 2; ++i) {
@@ -139,7 +147,7 @@ class CheckObserver final : public sim::SampleObserver<2> {
   void OnSample(const sim::ClosedLoopSample<2>& s) override {
     const Vec4 e = s.e;
     const Vec4 xbar = s.x - s.x_hat;
-    CheckSample c;
+    CheckSample& c = sample_;
     c.t = s.t;
     c.e_norm = e.norm();
     c.z_norm = observer_ ? std::sqrt(e.squaredNorm() + xbar.squaredNorm()) : c.e_norm;
@@ -150,6 +158,12 @@ class CheckObserver final : public sim::SampleObserver<2> {
     c.theta_g_norm = tg.norm();
     c.theta_g_min = tg.minCoeff();
     c.theta_g_max = tg.maxCoeff();
+    for (Eigen::Index i = 0; i < c.theta_g_min_joint.size(); ++i) {
+      const auto tgi = tg.segment(g_offsets_[static_cast<std::size_t>(i)],
+                                  g_offsets_[static_cast<std::size_t>(i) + 1] - g_offsets_[static_cast<std::size_t>(i)]);
+      c.theta_g_min_joint(i) = tgi.minCoeff();
+      c.theta_g_max_joint(i) = tgi.maxCoeff();
+    }
 
     // f* at the controller's inputs: F of the plant at (q, qd-hat) (observer) or (q, qd).
     Vec2 f_star;
@@ -242,6 +256,8 @@ class CheckObserver final : public sim::SampleObserver<2> {
   int stride_;
   RunTrace* trace_;
   double trace_interval_;
+  std::vector<int> g_offsets_;  // theta_g,i = theta_g[g_offsets_[i], g_offsets_[i + 1])
+  CheckSample sample_;
   double next_trace_ = 0.0;
   long long count_ = 0;
   Mat4 P_ = Mat4::Zero(), P0_ = Mat4::Zero();
@@ -291,6 +307,17 @@ Verifier::Verifier(const sim::Scenario& scenario, const CertificateView& certifi
   if (!same(ctl.f_M, in.f_M)) mismatch("f_M", ctl.f_M, in.f_M);
   if (!same(ctl.g_m, in.g_m)) mismatch("g_m", ctl.g_m, in.g_m);
   if (!same(ctl.g_M, in.g_M)) mismatch("g_M", ctl.g_M, in.g_M);
+  // Joint by joint (a certificate without per-joint bounds has [g_m, g_M] for every joint).
+  for (int i = 0; i < n; ++i) {
+    const double lo = control::JointBound(in.g_m_joint, in.g_m, i), hi = control::JointBound(in.g_M_joint, in.g_M, i);
+    if (in.g_m_joint.size() != 0 && in.g_m_joint.size() != n)
+      throw InputError("verify: the certificate's per-joint bounds g_m_joint, g_M_joint are not for " +
+                       std::to_string(n) + " joints");
+    if (!same(ctl.GLower(i), lo))
+      mismatch("g_m (joint " + std::to_string(i + 1) + ")", ctl.GLower(i), lo);
+    if (!same(ctl.GUpper(i), hi))
+      mismatch("g_M (joint " + std::to_string(i + 1) + ")", ctl.GUpper(i), hi);
+  }
   if (!same(ctl.gamma1, in.gamma1)) mismatch("gamma1", ctl.gamma1, in.gamma1);
   if (!same(ctl.gamma2, in.gamma2)) mismatch("gamma2", ctl.gamma2, in.gamma2);
   if ((ctl.theta_g_bound == control::ThetaGBound::kElementwise) != in.elementwise)
@@ -419,7 +446,8 @@ std::unique_ptr<Verifier::Prepared> Verifier::Prepare(int index, RunTrace* trace
   }
   p->lm = design::LoopMatrices::From(design::Gains{certificate_.K, certificate_.L});
   p->obs = std::make_unique<CheckObserver>(claims_, z0, certificate_, p->lm, p->plant.get(), observer_,
-                                           settings_.diagnostic_stride, trace, settings_.trace_interval);
+                                           settings_.diagnostic_stride, trace, settings_.trace_interval,
+                                           fz.g_offsets());
   p->observers.push_back(p->obs.get());
   if (trajectory) {
     p->rec = std::make_unique<sim::TrajectoryRecorder<2>>(2, sc.simulation.options.output_dt);

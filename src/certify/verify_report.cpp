@@ -54,7 +54,9 @@ const char* CheckMeaning(CheckKind k) {
     case CheckKind::kStateUltimate: return "|z(t)| / certified ultimate bound on |z|, z = (x-bar, e), t >= T";
     case CheckKind::kInputBound: return "|u(t)| / certified torque bound, t >= T";
     case CheckKind::kThetaF: return "|Theta_f(t)| / f_M, every t";
-    case CheckKind::kThetaG: return "Theta_g(t) against [g_m, g_M] (largest of max/g_M and g_m/min), every t";
+    case CheckKind::kThetaG:
+      return "Theta_g(t) against its set: element-wise, each joint's theta_g,i against its [g_m,i, g_M,i] (largest "
+             "of max/g_M,i and g_m,i/min over the joints); Frobenius, |Theta_g|/g_M and g_m/min; every t";
     case CheckKind::kLyapunovRate: return "(dV/dt + a|z|^2) / (b|z| + c), every t";
   }
   return "";
@@ -70,6 +72,15 @@ double CheckBound(const CertifiedClaims& c, CheckKind k) {
     case CheckKind::kLyapunovRate: return std::numeric_limits<double>::quiet_NaN();
   }
   return 0.0;
+}
+
+// Each joint's bound of the claims (the certificate's per-joint bounds, or [g_m, g_M] for
+// every joint of the certificate's P).
+json JointBounds(const CertifiedClaims& c, bool lower) {
+  json a = json::array();
+  const Eigen::Index n = c.g_m_joint.size() != 0 ? c.g_m_joint.size() : c.P_z.rows() / (c.observer ? 4 : 2);
+  for (Eigen::Index i = 0; i < n; ++i) a.push_back(lower ? c.GLower(static_cast<int>(i)) : c.GUpper(static_cast<int>(i)));
+  return a;
 }
 
 }  // namespace
@@ -129,6 +140,8 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
                   {"f_M", c.f_M},
                   {"g_m", c.g_m},
                   {"g_M", c.g_M},
+                  {"g_m_joint", JointBounds(c, true)},
+                  {"g_M_joint", JointBounds(c, false)},
                   {"theta_g_bound", c.theta_g_elementwise ? "elementwise" : "frobenius"},
                   {"decrease", {{"a", c.rate_a}, {"b", c.rate_b}, {"c", c.rate_c}}},
                   {"decrease_radius", Num(c.DecreaseRadius())},
@@ -449,9 +462,19 @@ void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const Report
      << "`.\n\n";
   md << "Bounds checked: the **" << ToString(v.settings().bounds) << "** forms; |e| <= " << Fmt(c.e_bound);
   if (c.observer) md << ", |z| <= " << Fmt(c.z_bound);
-  md << ", |u| <= " << Fmt(c.u_bound) << " after each run's transient T; |Theta_f| <= " << Fmt(c.f_M) << ", Theta_g in ["
-     << Fmt(c.g_m) << ", " << Fmt(c.g_M) << "] (" << (c.theta_g_elementwise ? "element-wise" : "Frobenius")
-     << " reading) and dV/dt <= -" << Fmt(c.rate_a) << " |z|^2 + " << Fmt(c.rate_b) << " |z| + " << Fmt(c.rate_c)
+  md << ", |u| <= " << Fmt(c.u_bound) << " after each run's transient T; |Theta_f| <= " << Fmt(c.f_M);
+  bool per_joint = false;
+  for (Eigen::Index i = 0; i < c.g_m_joint.size(); ++i)
+    per_joint |= c.g_m_joint(i) != c.g_m || c.g_M_joint(i) != c.g_M;
+  if (per_joint) {
+    for (Eigen::Index i = 0; i < c.g_m_joint.size(); ++i)
+      md << ", theta_g," << i + 1 << " in [" << Fmt(c.g_m_joint(i)) << ", " << Fmt(c.g_M_joint(i)) << "]";
+    md << " (element-wise reading, per joint)";
+  } else {
+    md << ", Theta_g in [" << Fmt(c.g_m) << ", " << Fmt(c.g_M) << "] ("
+       << (c.theta_g_elementwise ? "element-wise" : "Frobenius") << " reading)";
+  }
+  md << " and dV/dt <= -" << Fmt(c.rate_a) << " |z|^2 + " << Fmt(c.rate_b) << " |z| + " << Fmt(c.rate_c)
      << " at every sample.\n\n";
   if (v.coupling_scale() < 1.0)
     md << "The certificate covers the set scaled by " << v.coupling_scale()

@@ -94,14 +94,19 @@ FitProblem BuildFit(const std::vector<Sample>& samples, const std::vector<int>& 
     }
   }
   if (constrained) {
-    for (int x = 0; x < m; ++x) {
-      AddDiagonalEntry(&lp, x + 1, row, 1.0);  // theta >= g_m
-      AddDiagonalEntry(&lp, 0, row, o.g_m);
-      ++row;
-      if (o.theta_g_bound == control::ThetaGBound::kElementwise) {
-        AddDiagonalEntry(&lp, x + 1, row, -1.0);  // theta <= g_M
-        AddDiagonalEntry(&lp, 0, row, -o.g_M);
+    for (size_t a = 0; a < joints.size(); ++a) {
+      // Joint i's box (the Frobenius reading has one g_m for every joint).
+      const int i = joints[a];
+      const int end = a + 1 < joints.size() ? f.offset[a + 1] : m;
+      for (int x = f.offset[a]; x < end; ++x) {
+        AddDiagonalEntry(&lp, x + 1, row, 1.0);  // theta >= g_m,i
+        AddDiagonalEntry(&lp, 0, row, o.GLower(i));
         ++row;
+        if (o.theta_g_bound == control::ThetaGBound::kElementwise) {
+          AddDiagonalEntry(&lp, x + 1, row, -1.0);  // theta <= g_M,i
+          AddDiagonalEntry(&lp, 0, row, -o.GUpper(i));
+          ++row;
+        }
       }
     }
   }
@@ -155,8 +160,8 @@ std::vector<Eigen::VectorXd> Thetas(const FitProblem& f, const Eigen::VectorXd& 
   for (size_t a = 0; a < f.joints.size(); ++a) {
     const int R = static_cast<int>(samples.front().psi[f.joints[a]].size());
     Eigen::VectorXd t = x.segment(f.offset[a], R);
-    if (constrained) t = t.cwiseMax(o.g_m);
-    if (constrained && o.theta_g_bound == control::ThetaGBound::kElementwise) t = t.cwiseMin(o.g_M);
+    if (constrained) t = t.cwiseMax(o.GLower(f.joints[a]));
+    if (constrained && o.theta_g_bound == control::ThetaGBound::kElementwise) t = t.cwiseMin(o.GUpper(f.joints[a]));
     out.push_back(t);
   }
   if (constrained && o.theta_g_bound == control::ThetaGBound::kFrobenius) {
@@ -210,7 +215,17 @@ bool ApproximationFitOptions::IsValid(std::string* why) const {
       return fail("q_max must be >= q_min (finite) for every joint");
   if (samples < 2 || samples > 1000) return fail("samples must be in [2, 1000]");
   if (recheck_refine < 1 || recheck_refine > 64) return fail("recheck_refine must be in [1, 64]");
-  if (!(g_m > 0.0 && g_M > g_m && std::isfinite(g_M))) return fail("need 0 < g_m < g_M");
+  const bool frob = theta_g_bound == control::ThetaGBound::kFrobenius;
+  if (!(g_m > 0.0 && g_M >= g_m && std::isfinite(g_M))) return fail("need 0 < g_m <= g_M");
+  if (frob && !(g_M > g_m)) return fail("the Frobenius reading needs g_m < g_M");
+  if (g_m_joint.size() != g_M_joint.size() || (g_m_joint.size() != 0 && g_m_joint.size() != q_min.size()))
+    return fail("g_m_joint and g_M_joint must both be empty or have one entry per joint");
+  for (Eigen::Index i = 0; i < g_m_joint.size(); ++i) {
+    if (!(g_m_joint(i) > 0.0 && g_M_joint(i) >= g_m_joint(i) && std::isfinite(g_M_joint(i))))
+      return fail("joint " + std::to_string(i + 1) + ": need 0 < g_m,i <= g_M,i");
+    if (frob && (g_m_joint(i) != g_m || g_M_joint(i) != g_M))
+      return fail("the Frobenius reading has one set for every joint: per-joint bounds must all be [g_m, g_M]");
+  }
   std::string e;
   if (!solver.IsValid(&e)) return fail("solver: " + e);
   return true;
@@ -267,11 +282,17 @@ ApproximationErrorReport FitApproximationError(const robot::Manipulator& model, 
   }
   std::vector<lmi::SolverStatus> statuses;
   for (const auto& g : groups) {
-    const FitProblem fc = BuildFit(fit, g, true, o);
-    const auto rc = SolveFit(fc, o, "constrained");
-    statuses.push_back(rc.summary.status);
-    rep.iterations += rc.summary.iterations;
-    const auto th = Thetas(fc, rc.x, fit, true, o);
+    std::vector<Eigen::VectorXd> th;
+    if (!frob && o.GLower(g[0]) == o.GUpper(g[0])) {
+      // A fixed estimate: Omega_g of the joint is the one point g_m,i 1, nothing to fit.
+      th.push_back(Eigen::VectorXd::Constant(fit.front().psi[g[0]].size(), o.GLower(g[0])));
+    } else {
+      const FitProblem fc = BuildFit(fit, g, true, o);
+      const auto rc = SolveFit(fc, o, "constrained");
+      statuses.push_back(rc.summary.status);
+      rep.iterations += rc.summary.iterations;
+      th = Thetas(fc, rc.x, fit, true, o);
+    }
     const FitProblem fu = BuildFit(fit, g, false, o);
     const auto ru = SolveFit(fu, o, "unconstrained");
     rep.iterations += ru.summary.iterations;
@@ -293,9 +314,16 @@ ApproximationErrorReport FitApproximationError(const robot::Manipulator& model, 
     if (s != lmi::SolverStatus::kOptimal) worst = s;
   rep.solver_status = lmi::ToString(worst);
   std::ostringstream m;
+  bool per_joint = false, fixed = false;
+  for (int i = 0; i < n; ++i) {
+    per_joint |= o.GLower(i) != o.g_m || o.GUpper(i) != o.g_M;
+    fixed |= !frob && o.GLower(i) == o.GUpper(i);
+  }
   m << "minimax fit of theta_i^T psi_i(q) to g_ii(q) = [M^-1(q)]_ii on " << rep.fit_points
     << " region samples (an LP" << (frob ? "/SOCP" : "") << " solved by the LMI core, theta in the projection set, "
-    << rep.theta_g_bound << "), the error re-measured on " << rep.recheck_points << " samples";
+    << rep.theta_g_bound << (per_joint ? " with per-joint bounds" : "")
+    << (fixed ? "; a joint with g_m,i = g_M,i has its one theta, no fit" : "") << "), the error re-measured on "
+    << rep.recheck_points << " samples";
   rep.method = m.str();
   return rep;
 }

@@ -430,6 +430,12 @@ std::string CertificateToJson(const Certificate& c) {
   j["bound_inputs"] = {{"g_m", in.g_m}, {"g_M", in.g_M}, {"f_M", in.f_M}, {"q0", in.q0}, {"omega0", in.omega0},
                        {"gamma1", in.gamma1}, {"gamma2", in.gamma2}, {"theta_g_elements", in.theta_g_elements},
                        {"theta_g_bound", in.elementwise ? "elementwise" : "frobenius"}};
+  // Per-joint boxes of theta_g,i (paper-notes 8), when the bounds came per joint.
+  if (in.g_m_joint.size() != 0) {
+    j["bound_inputs"]["g_m_joint"] = Vec(in.g_m_joint);
+    j["bound_inputs"]["g_M_joint"] = Vec(in.g_M_joint);
+  }
+  if (!in.theta_g_joint_elements.empty()) j["bound_inputs"]["theta_g_joint_elements"] = in.theta_g_joint_elements;
   j["assumptions"] = c.assumptions;
   j["approximation_error"] = ApproximationJson(c.approximation_error);
   json h = json::array();
@@ -512,6 +518,13 @@ Certificate CertificateFromJson(const std::string& text) {
     c.bound_inputs.gamma2 = GetNum(in, "gamma2");
     c.bound_inputs.theta_g_elements = in.at("theta_g_elements").get<int>();
     c.bound_inputs.elementwise = GetStr(in, "theta_g_bound") == "elementwise";
+    // Certificates written before per-joint bounds existed have the scalar pair only.
+    if (in.contains("g_m_joint") || in.contains("g_M_joint")) {
+      c.bound_inputs.g_m_joint = GetVec(in, "g_m_joint");
+      c.bound_inputs.g_M_joint = GetVec(in, "g_M_joint");
+    }
+    if (in.contains("theta_g_joint_elements"))
+      c.bound_inputs.theta_g_joint_elements = in.at("theta_g_joint_elements").get<std::vector<int>>();
     c.assumptions = j.at("assumptions").get<std::vector<std::string>>();
     // Certificates written before the record existed have no such key.
     if (j.contains("approximation_error")) c.approximation_error = ApproximationFromJson(j.at("approximation_error"));

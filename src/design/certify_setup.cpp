@@ -69,6 +69,9 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
   o.Q0 = ctrl.Q0;
   bi.g_m = ctrl.g_m;
   bi.g_M = ctrl.g_M;
+  bi.g_m_joint = ctrl.GLowerJoints();
+  bi.g_M_joint = ctrl.GUpperJoints();
+  for (int i = 0; i < n; ++i) bi.theta_g_joint_elements.push_back(bases.g_rules(i));
   bi.f_M = ctrl.f_M;
   bi.gamma1 = ctrl.gamma1;
   bi.gamma2 = ctrl.gamma2;
@@ -102,6 +105,8 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
       fo.recheck_refine = uc.fit_recheck_refine;
       fo.g_m = ctrl.g_m;
       fo.g_M = ctrl.g_M;
+      fo.g_m_joint = ctrl.GLowerJoints();
+      fo.g_M_joint = ctrl.GUpperJoints();
       fo.theta_g_bound = ctrl.theta_g_bound;
       fo.solver = s.barrier;
       s.approximation = FitApproximationError(*s.model, bases, fo);
@@ -112,11 +117,13 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     }
     if (mode.empty()) mode = uc.mode;
     ModelCheck check;
-    s.set = BuildConfiguredSet(uc, n, s.model.get(), ctrl.g_m, ctrl.g_M, 1, &check);
+    // d_i = 1/g-hat_i in [1/g_M,i, 1/g_m,i] joint by joint (paper-notes 8).
+    const Eigen::VectorXd lo = ctrl.GLowerJoints(), hi = ctrl.GUpperJoints();
+    s.set = BuildConfiguredSet(uc, n, s.model.get(), lo, hi, 1, &check);
     s.violations = check.violations;
-    if (uc.refine > 1) s.rechecks.push_back(BuildConfiguredSet(uc, n, s.model.get(), ctrl.g_m, ctrl.g_M, uc.refine, nullptr));
+    if (uc.refine > 1) s.rechecks.push_back(BuildConfiguredSet(uc, n, s.model.get(), lo, hi, uc.refine, nullptr));
     if (uc.random_samples > 0)
-      s.rechecks.push_back(RandomConfiguredSet(uc, n, s.model.get(), ctrl.g_m, ctrl.g_M, uc.random_samples, uc.seed));
+      s.rechecks.push_back(RandomConfiguredSet(uc, n, s.model.get(), lo, hi, uc.random_samples, uc.seed));
     if (uc.coupling_source == "model")
       s.notes.push_back("coupling g_ij(q) from the model " + s.model->name() + " over q in " + Join(uc.q_min) + " .. " +
                         Join(uc.q_max) + "; g_ii(q) ranges over " + Join(check.g_diag_min) + " .. " +

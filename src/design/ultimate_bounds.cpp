@@ -2,10 +2,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "fzlmi/control/projection.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::design {
@@ -17,11 +19,55 @@ bool BoundInputs::IsValid(std::string* why) const {
   };
   for (double v : {g_m, g_M, f_M, q0, omega0, gamma1, gamma2})
     if (!std::isfinite(v)) return fail("bounds must be finite");
-  if (!(g_m > 0.0) || !(g_M > g_m)) return fail("need 0 < g_m < g_M");
+  if (!(g_m > 0.0) || !(g_M >= g_m)) return fail("need 0 < g_m <= g_M");
+  if (!elementwise && !(g_M > g_m)) return fail("the Frobenius reading needs g_m < g_M");
+  if (g_m_joint.size() != g_M_joint.size()) return fail("g_m_joint and g_M_joint need the same size");
+  for (Eigen::Index i = 0; i < g_m_joint.size(); ++i)
+    if (!std::isfinite(g_m_joint(i)) || !std::isfinite(g_M_joint(i)) ||
+        !(g_m <= g_m_joint(i) && g_m_joint(i) <= g_M_joint(i) && g_M_joint(i) <= g_M))
+      return fail("per-joint bounds need g_m <= g_m,i <= g_M,i <= g_M for every joint");
+  if (g_m_joint.size() != 0 && (g_m_joint.minCoeff() != g_m || g_M_joint.maxCoeff() != g_M))
+    return fail("g_m and g_M must be the smallest and largest of the per-joint bounds");
+  if (!elementwise && PerJoint()) return fail("the Frobenius reading has one set for every joint");
+  if (!theta_g_joint_elements.empty()) {
+    if (g_m_joint.size() != 0 && static_cast<Eigen::Index>(theta_g_joint_elements.size()) != g_m_joint.size())
+      return fail("theta_g_joint_elements needs one entry per joint");
+    long long sum = 0;
+    for (int r : theta_g_joint_elements) {
+      if (r < 1) return fail("every joint's theta_g needs >= 1 element");
+      sum += r;
+    }
+    if (sum != theta_g_elements) return fail("theta_g_joint_elements must sum to theta_g_elements");
+  }
   if (f_M < 0.0 || q0 < 0.0 || omega0 < 0.0) return fail("f_M, q0 and omega0 must be >= 0");
   if (!(gamma1 > 0.0) || !(gamma2 > 0.0)) return fail("gamma1 and gamma2 must be > 0");
   if (theta_g_elements < 1) return fail("the number of Theta_g elements must be >= 1");
   return true;
+}
+
+double BoundInputs::GLower(int i) const { return control::JointBound(g_m_joint, g_m, i); }
+double BoundInputs::GUpper(int i) const { return control::JointBound(g_M_joint, g_M, i); }
+
+bool BoundInputs::PerJoint() const {
+  for (Eigen::Index i = 0; i < g_m_joint.size(); ++i)
+    if (g_m_joint(i) != g_m || g_M_joint(i) != g_M) return true;
+  return false;
+}
+
+double BoundInputs::ThetaGErrorBound2() const {
+  if (!elementwise) return 4.0 * g_M * g_M;
+  if (!PerJoint()) return theta_g_elements * (g_M - g_m) * (g_M - g_m);
+  if (theta_g_joint_elements.empty()) {  // rule counts not known: the widest box everywhere
+    double w = 0.0;
+    for (Eigen::Index i = 0; i < g_m_joint.size(); ++i) w = std::max(w, g_M_joint(i) - g_m_joint(i));
+    return theta_g_elements * w * w;
+  }
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < g_m_joint.size(); ++i) {
+    const double w = g_M_joint(i) - g_m_joint(i);
+    s += theta_g_joint_elements[static_cast<std::size_t>(i)] * w * w;
+  }
+  return s;
 }
 
 namespace {
@@ -57,8 +103,7 @@ UltimateBounds ComputeUltimateBounds(Condition c, const LambdaSet& set, const Lo
     b.lambda0 = std::max(b.lambda0, Norm2(ScaledLambda(pt, scale)));
     if (c == Condition::kObd) b.delta0 = std::max(b.delta0, Norm2(ScaledDelta(pt, scale)));
   }
-  const double gbar2 =
-      in.elementwise ? in.theta_g_elements * (in.g_M - in.g_m) * (in.g_M - in.g_m) : 4.0 * in.g_M * in.g_M;
+  const double gbar2 = in.ThetaGErrorBound2();
   b.v_theta_max = 4.0 * in.f_M * in.f_M / (2.0 * in.gamma1) + gbar2 / (2.0 * in.gamma2);
   const double Knorm = Norm2(m.K);
   const double w0 = in.f_M + in.q0;  // |w| = |-Theta_f Phi + qdd_r|
@@ -115,10 +160,22 @@ std::vector<std::string> BoundAssumptions(Condition c, const BoundInputs& in) {
   };
   a.push_back("|qdd_r| <= q0 = " + num(in.q0) + " (given)");
   a.push_back("|omega| <= omega0 = " + num(in.omega0) + " (given): approximation error of f plus M^-1 tau_d");
-  a.push_back("|Theta_f| <= f_M = " + num(in.f_M) + ", Theta_g in [g_m, g_M] = [" + num(in.g_m) + ", " + num(in.g_M) +
-              "] " + (in.elementwise ? "element-wise" : "Frobenius") + " (paper-notes 3b), kept by the projection");
-  a.push_back("the optimal parameters Theta_f*, Theta_g* lie inside the projection sets (Assumption 3)");
-  a.push_back("normalised fuzzy bases (paper-notes 2): |Theta_f Phi| <= f_M, g-hat_i in [g_m, g_M]");
+  if (in.PerJoint()) {
+    std::string boxes;
+    for (Eigen::Index i = 0; i < in.g_m_joint.size(); ++i)
+      boxes += (i ? ", " : "") + std::string("theta_g,") + std::to_string(i + 1) + " in [" + num(in.g_m_joint(i)) +
+               ", " + num(in.g_M_joint(i)) + "]";
+    a.push_back("|Theta_f| <= f_M = " + num(in.f_M) + ", per-joint bounds " + boxes +
+                " element-wise (paper-notes 3b, 8), kept by the projection");
+    a.push_back("the optimal parameters Theta_f*, Theta_g* lie inside the projection sets (Assumption 3)");
+    a.push_back("normalised fuzzy bases (paper-notes 2): |Theta_f Phi| <= f_M, g-hat_i in [g_m,i, g_M,i]; the torque "
+                "bounds divide by g_m = min_i g_m,i = " + num(in.g_m));
+  } else {
+    a.push_back("|Theta_f| <= f_M = " + num(in.f_M) + ", Theta_g in [g_m, g_M] = [" + num(in.g_m) + ", " + num(in.g_M) +
+                "] " + (in.elementwise ? "element-wise" : "Frobenius") + " (paper-notes 3b), kept by the projection");
+    a.push_back("the optimal parameters Theta_f*, Theta_g* lie inside the projection sets (Assumption 3)");
+    a.push_back("normalised fuzzy bases (paper-notes 2): |Theta_f Phi| <= f_M, g-hat_i in [g_m, g_M]");
+  }
   a.push_back("the parameter-error part of V is bounded by (2 f_M)^2/(2 gamma1) + |Theta_g-bar|max^2/(2 gamma2) with " +
               std::to_string(in.theta_g_elements) + " Theta_g elements, gamma1 = " + num(in.gamma1) +
               ", gamma2 = " + num(in.gamma2));

@@ -122,8 +122,38 @@ Eigen::MatrixXd InverseInertia(const robot::Manipulator& model, const Eigen::Vec
   return lu.inverse();
 }
 
-void CheckModel(const std::vector<Eigen::VectorXd>& qs, const std::vector<Eigen::MatrixXd>& Gs, double g_m, double g_M,
-                ModelCheck* check) {
+// True when every joint has the same box.
+bool IsUniform(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  for (Eigen::Index i = 1; i < lo.size(); ++i)
+    if (lo(i) != lo(0) || hi(i) != hi(0)) return false;
+  return true;
+}
+
+// Joint i's d_i = 1/g-hat_i axis in [1/g_M,i, 1/g_m,i] (one point for a fixed estimate).
+std::vector<double> InverseGainAxis(double g_lo, double g_hi, int samples) {
+  if (g_lo == g_hi) return {1.0 / g_lo};
+  return UniformGrid(1.0 / g_hi, 1.0 / g_lo, samples);
+}
+
+void CheckBounds(int n, const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper) {
+  if (g_lower.size() != n || g_upper.size() != n)
+    throw InputError("uncertainty set: the bounds g_m, g_M need one entry per joint");
+  for (int i = 0; i < n; ++i)
+    if (!(g_lower(i) > 0.0 && g_upper(i) >= g_lower(i) && std::isfinite(g_upper(i))))
+      throw InputError("uncertainty set: joint " + std::to_string(i + 1) + " needs 0 < g_m,i <= g_M,i");
+}
+
+std::string InverseGainText(const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper) {
+  if (IsUniform(g_lower, g_upper)) return "d in [1/g_M, 1/g_m]";
+  std::ostringstream s;
+  s.precision(4);
+  for (Eigen::Index i = 0; i < g_lower.size(); ++i)
+    s << (i ? ", " : "") << "d_" << i + 1 << " in [" << 1.0 / g_upper(i) << ", " << 1.0 / g_lower(i) << "]";
+  return s.str();
+}
+
+void CheckModel(const std::vector<Eigen::VectorXd>& qs, const std::vector<Eigen::MatrixXd>& Gs,
+                const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper, ModelCheck* check) {
   if (!check) return;
   const int n = static_cast<int>(Gs.front().rows());
   check->g_min = Gs.front();
@@ -134,6 +164,7 @@ void CheckModel(const std::vector<Eigen::VectorXd>& qs, const std::vector<Eigen:
   }
   check->g_diag_min = check->g_min.diagonal();
   check->g_diag_max = check->g_max.diagonal();
+  const bool per_joint = !IsUniform(g_lower, g_upper);
   for (int i = 0; i < n; ++i) {
     // The worst sample on each side, once per joint.
     size_t kmin = 0, kmax = 0;
@@ -143,16 +174,19 @@ void CheckModel(const std::vector<Eigen::VectorXd>& qs, const std::vector<Eigen:
     }
     std::ostringstream s;
     s.precision(6);
+    // Joint i's own bounds (named g_m,i / g_M,i when the joints' boxes differ).
+    const double g_m = g_lower(i), g_M = g_upper(i);
+    const std::string sub = per_joint ? "," + std::to_string(i + 1) : "";
     // A relative 1e-9 keeps rounding of M^-1 from flagging a bound met exactly.
     if (Gs[kmin](i, i) < g_m * (1.0 - 1e-9)) {
-      s << "g_" << i + 1 << i + 1 << "(q) = " << Gs[kmin](i, i) << " < g_m = " << g_m << " at q = " << VecText(qs[kmin])
-        << " (Assumption 2 violated)";
+      s << "g_" << i + 1 << i + 1 << "(q) = " << Gs[kmin](i, i) << " < g_m" << sub << " = " << g_m << " at q = "
+        << VecText(qs[kmin]) << " (Assumption 2 violated)";
       check->violations.push_back(s.str());
       s.str("");
     }
     if (Gs[kmax](i, i) > g_M * (1.0 + 1e-9)) {
-      s << "g_" << i + 1 << i + 1 << "(q) = " << Gs[kmax](i, i) << " > g_M = " << g_M << " at q = " << VecText(qs[kmax])
-        << " (Assumption 2 violated)";
+      s << "g_" << i + 1 << i + 1 << "(q) = " << Gs[kmax](i, i) << " > g_M" << sub << " = " << g_M << " at q = "
+        << VecText(qs[kmax]) << " (Assumption 2 violated)";
       check->violations.push_back(s.str());
     }
   }
@@ -176,6 +210,14 @@ void NameCoordinates(LambdaSet* set, const UncertaintySetConfig& cfg, int n) {
 LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model, double g_m,
                              double g_M, int refine, ModelCheck* check) {
   if (!(g_m > 0.0 && g_M > g_m)) throw InputError("uncertainty set: need 0 < g_m < g_M");
+  return BuildConfiguredSet(cfg, n, model, Eigen::VectorXd::Constant(n, g_m), Eigen::VectorXd::Constant(n, g_M), refine,
+                            check);
+}
+
+LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model,
+                             const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper, int refine,
+                             ModelCheck* check) {
+  CheckBounds(n, g_lower, g_upper);
   if (cfg.eps0.size() != n) throw InputError("uncertainty set: eps0 must have one entry per joint");
   LambdaSet set;
   set.n = n;
@@ -183,7 +225,7 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
   NameCoordinates(&set, cfg, n);
   std::vector<std::vector<double>> axes;
   for (int i = 0; i < n; ++i) axes.push_back(UniformGrid(-cfg.eps0(i), cfg.eps0(i), Refined(cfg.eps_samples, refine)));
-  for (int i = 0; i < n; ++i) axes.push_back(UniformGrid(1.0 / g_M, 1.0 / g_m, Refined(cfg.d_samples, refine)));
+  for (int i = 0; i < n; ++i) axes.push_back(InverseGainAxis(g_lower(i), g_upper(i), Refined(cfg.d_samples, refine)));
   std::ostringstream desc;
   if (cfg.coupling_source == "model") {
     if (!model) throw InputError("uncertainty_set.coupling.source: model needs a robot model");
@@ -192,7 +234,7 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
     std::vector<Eigen::MatrixXd> Gs;
     Gs.reserve(qs.size());
     for (const auto& q : qs) Gs.push_back(InverseInertia(*model, q));
-    CheckModel(qs, Gs, g_m, g_M, check);
+    CheckModel(qs, Gs, g_lower, g_upper, check);
     for (size_t k = 0; k < qs.size(); ++k) {
       const Eigen::MatrixXd& G = Gs[k];
       ForEachProduct(axes, [&](const Eigen::VectorXd& v) {
@@ -212,7 +254,9 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
     const int off = n * (n - 1) / 2;
     for (int k = 0; k < off; ++k) all.push_back(UniformGrid(cfg.h_min, cfg.h_max, Refined(cfg.coupling_samples, refine)));
     for (const auto& a : axes) all.push_back(a);
-    for (int i = 0; i < n; ++i) all.push_back(UniformGrid(g_m, g_M, Refined(cfg.d_samples, refine)));
+    for (int i = 0; i < n; ++i)  // g*_i in joint i's box (one point for a fixed estimate)
+      all.push_back(g_lower(i) == g_upper(i) ? std::vector<double>{g_lower(i)}
+                                             : UniformGrid(g_lower(i), g_upper(i), Refined(cfg.d_samples, refine)));
     ForEachProduct(all, [&](const Eigen::VectorXd& v) {
       UncertaintyPoint p;
       p.H = Eigen::MatrixXd::Zero(n, n);
@@ -228,12 +272,13 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
     if (check) {
       check->g_min = Eigen::MatrixXd::Constant(n, n, cfg.h_min);
       check->g_max = Eigen::MatrixXd::Constant(n, n, cfg.h_max);
-      check->g_diag_min = Eigen::VectorXd::Constant(n, g_m);
-      check->g_diag_max = Eigen::VectorXd::Constant(n, g_M);
+      check->g_diag_min = g_lower;
+      check->g_diag_max = g_upper;
     }
     desc << "coupling bounds [" << cfg.h_min << ", " << cfg.h_max << "]";
   }
-  desc << ", eps0 = " << VecText(cfg.eps0) << ", d in [1/g_M, 1/g_m]; " << set.points.size() << " points";
+  desc << ", eps0 = " << VecText(cfg.eps0) << ", " << InverseGainText(g_lower, g_upper) << "; " << set.points.size()
+       << " points";
   if (refine > 1) desc << " (refined x" << refine << ")";
   set.description = desc.str();
   if (set.points.size() > 20'000'000) throw InputError("uncertainty set: more than 2e7 points");
@@ -242,6 +287,14 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
 
 LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model, double g_m,
                               double g_M, int count, unsigned seed) {
+  return RandomConfiguredSet(cfg, n, model, Eigen::VectorXd::Constant(n, g_m), Eigen::VectorXd::Constant(n, g_M), count,
+                             seed);
+}
+
+LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model,
+                              const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper, int count,
+                              unsigned seed) {
+  CheckBounds(n, g_lower, g_upper);
   std::mt19937_64 gen(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   LambdaSet set;
@@ -253,7 +306,7 @@ LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robo
     UncertaintyPoint p;
     Eigen::VectorXd eps(n), d(n);
     for (int i = 0; i < n; ++i) eps(i) = -cfg.eps0(i) + 2.0 * cfg.eps0(i) * U(gen);
-    for (int i = 0; i < n; ++i) d(i) = 1.0 / g_M + (1.0 / g_m - 1.0 / g_M) * U(gen);
+    for (int i = 0; i < n; ++i) d(i) = 1.0 / g_upper(i) + (1.0 / g_lower(i) - 1.0 / g_upper(i)) * U(gen);
     if (cfg.coupling_source == "model") {
       Eigen::VectorXd q(n);
       for (int i = 0; i < n; ++i) q(i) = cfg.q_min(i) + (cfg.q_max(i) - cfg.q_min(i)) * U(gen);
@@ -271,7 +324,7 @@ LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robo
         for (int j = i + 1; j < n; ++j, ++idx) c(idx) = p.H(i, j) = p.H(j, i) = cfg.h_min + (cfg.h_max - cfg.h_min) * U(gen);
       p.H.diagonal() = eps;
       p.g_star.resize(n);
-      for (int i = 0; i < n; ++i) p.g_star(i) = g_m + (g_M - g_m) * U(gen);
+      for (int i = 0; i < n; ++i) p.g_star(i) = g_lower(i) + (g_upper(i) - g_lower(i)) * U(gen);
       c.segment(off, n) = eps;
       c.segment(off + n, n) = d;
       c.segment(off + 2 * n, n) = p.g_star;

@@ -33,6 +33,9 @@ struct CertificateView {
   } bounds;
   struct Inputs {
     double g_m = 0.0, g_M = 0.0, f_M = 0.0, q0 = 0.0, omega0 = 0.0, gamma1 = 0.0, gamma2 = 0.0;
+    /// Per-joint boxes of theta_g,i (bound_inputs.g_m_joint, g_M_joint); empty in a
+    /// certificate without them: every joint has [g_m, g_M].
+    Eigen::VectorXd g_m_joint, g_M_joint;
     int theta_g_elements = 0;
     bool elementwise = true;
   } bound_inputs;

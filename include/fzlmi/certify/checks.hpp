@@ -6,8 +6,9 @@
 ///  - `z_ultimate` (observer mode): |z(t)| <= the certified bound on |z|, z = (x-bar, e), t >= T;
 ///  - `u_bound`: |u(t)| <= the certified torque bound ((32)/(52) or their corrected forms), t >= T;
 ///  - `theta_f`: |Theta_f(t)| <= f_M, every t (projection (11));
-///  - `theta_g`: Theta_g(t) in its set, every t ((12)/(14): every element in [g_m, g_M], or
-///    |Theta_g| <= g_M and every element >= g_m under the Frobenius reading);
+///  - `theta_g`: Theta_g(t) in its set, every t ((12)/(14): every element of theta_g,i in
+///    joint i's [g_m,i, g_M,i] (paper-notes 8; one shared [g_m, g_M] unless per-joint bounds
+///    are given), or |Theta_g| <= g_M and every element >= g_m under the Frobenius reading);
 ///  - `lyapunov_rate`: dV/dt <= -a |z|^2 + b |z| + c, the certified decrease of V
 ///    (docs/derivation.md (D10): a = mu/2, b = Gamma_0, c = 0; state feedback (29):
 ///    a = lambda_1/2, b = 0, c = zeta2_0^2/2), every t.
@@ -26,6 +27,8 @@
 #include <limits>
 #include <string>
 
+#include "fzlmi/control/projection.hpp"
+
 namespace fzlmi::certify {
 
 enum class CheckKind { kErrorUltimate, kStateUltimate, kInputBound, kThetaF, kThetaG, kLyapunovRate };
@@ -41,7 +44,10 @@ struct CertifiedClaims {
   double z_bound = 0.0;  ///< ultimate bound on |z| (observer); ignored otherwise
   double u_bound = 0.0;  ///< bound on |u| after the transient
   double f_M = 0.0;      ///< projection bound on |Theta_f|
-  double g_m = 0.0, g_M = 0.0;
+  double g_m = 0.0, g_M = 0.0;  ///< smallest lower and largest upper bound over the joints
+  /// Joint i's box [g_m_joint(i), g_M_joint(i)] (element-wise reading); both empty: every
+  /// joint has [g_m, g_M] (control::JointBound).
+  Eigen::VectorXd g_m_joint, g_M_joint;
   bool theta_g_elementwise = true;  ///< paper-notes 3b reading
   /// The decrease inequality dV/dt <= -a |z|^2 + b |z| + c.
   double rate_a = 0.0, rate_b = 0.0, rate_c = 0.0;
@@ -54,6 +60,8 @@ struct CertifiedClaims {
   double tolerance = 1e-9;
 
   bool IsValid(std::string* why) const;
+  double GLower(int i) const { return control::JointBound(g_m_joint, g_m, i); }
+  double GUpper(int i) const { return control::JointBound(g_M_joint, g_M, i); }
   /// Radius r where the decrease bound changes sign.
   double DecreaseRadius() const;
   /// The transient T for an initial z(0) (seconds; +inf if the data give none).
@@ -69,6 +77,9 @@ struct CheckSample {
   double theta_f_norm = 0.0;
   double theta_g_norm = 0.0;
   double theta_g_min = 0.0, theta_g_max = 0.0;  ///< smallest and largest element
+  /// Smallest and largest element of each joint's theta_g,i (size n). Empty: the element-wise
+  /// check compares theta_g_min, theta_g_max with the hull [g_m, g_M] of the joints' boxes.
+  Eigen::VectorXd theta_g_min_joint, theta_g_max_joint;
   double dvdt = 0.0;    ///< dV/dt along the run (docs/verification.md, how it is computed)
   bool has_dvdt = true;
 };

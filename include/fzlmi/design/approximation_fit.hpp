@@ -40,9 +40,15 @@ struct ApproximationFitOptions {
   /// Omega_g: elements of theta in [g_m, g_M] (elementwise) or |Theta_g| <= g_M with
   /// elements >= g_m (Frobenius, all joints together, (12) and (14) as printed).
   double g_m = 0.0, g_M = 0.0;
+  /// Element-wise reading, per joint (paper-notes 8): elements of theta_i in
+  /// [g_m_joint(i), g_M_joint(i)]; both empty: [g_m, g_M] for every joint. A joint with
+  /// g_m_joint(i) == g_M_joint(i) has the one theta_i = g_m_joint(i) 1 (no LP is solved).
+  Eigen::VectorXd g_m_joint, g_M_joint;
   control::ThetaGBound theta_g_bound = control::ThetaGBound::kElementwise;
   lmi::BarrierSolverOptions solver;
 
+  double GLower(int i) const { return control::JointBound(g_m_joint, g_m, i); }
+  double GUpper(int i) const { return control::JointBound(g_M_joint, g_M, i); }
   bool IsValid(std::string* why) const;
 };
 

@@ -16,14 +16,29 @@ namespace fzlmi::design {
 
 /// The bounds the ultimate bounds need (paper Assumptions 1-3 and section 2.1).
 struct BoundInputs {
-  double g_m = 0.0, g_M = 0.0;  ///< bounds of the fuzzy estimates of g_ii
+  /// Bounds of the fuzzy estimates of g_ii: the smallest lower and the largest upper bound
+  /// over the joints (1/g_m = max_i 1/g_m,i is what the torque bounds divide by).
+  double g_m = 0.0, g_M = 0.0;
+  /// Joint i's box [g_m_joint(i), g_M_joint(i)] of theta_g,i (paper-notes 8); both empty:
+  /// every joint has [g_m, g_M] (control::JointBound).
+  Eigen::VectorXd g_m_joint, g_M_joint;
   double f_M = 0.0;             ///< |Theta_f| <= f_M
   double q0 = 0.0;              ///< |qdd_r| <= q0
   double omega0 = 0.0;          ///< |omega| <= omega_0 (approximation error of f plus d)
   double gamma1 = 0.0, gamma2 = 0.0;
   int theta_g_elements = 0;     ///< number of elements of Theta_g (sum of rules)
+  /// Elements of each theta_g,i (rules of g_ii; they sum to theta_g_elements). Empty: not
+  /// known, and a per-joint |Theta_g-bar| bound gives every element the widest box.
+  std::vector<int> theta_g_joint_elements;
   bool elementwise = true;      ///< element-wise reading of the Theta_g bounds (paper-notes 3b)
   bool IsValid(std::string* why) const;
+  double GLower(int i) const;
+  double GUpper(int i) const;
+  /// True when the per-joint boxes are given and some differs from [g_m, g_M].
+  bool PerJoint() const;
+  /// The largest |Theta_g - Theta_g*|^2 over the projection set with Theta_g* inside it:
+  /// element-wise sum_i R_i (g_M,i - g_m,i)^2 (R_i elements of joint i), Frobenius 4 g_M^2.
+  double ThetaGErrorBound2() const;
 };
 
 struct UltimateBounds {

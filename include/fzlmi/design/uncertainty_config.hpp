@@ -15,7 +15,7 @@
 ///       eps0: [0.1, 0.1]          # given: |eps_i| <= eps0_i
 ///       # fitted: region: {q_min: [..], q_max: [..], samples: 17}, recheck_refine: 4
 ///       samples: 3
-///     inverse_gain_samples: 3     # d_i in [1/g_M, 1/g_m]; also g*_i in [g_m, g_M] (bounds)
+///     inverse_gain_samples: 3     # d_i in [1/g_M,i, 1/g_m,i]; also g*_i in [g_m,i, g_M,i] (bounds)
 ///     recheck: {refine: 2, random_samples: 1000, seed: 1}
 ///
 /// Points are the product, in this order, of the region's samples (joint 1 slowest), the
@@ -58,7 +58,7 @@ struct UncertaintySetConfig {
 UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n);
 
 /// What the model says about the bounds (Assumption 2): the range of g_ii(q) and g_ij(q)
-/// over the region, and every sample where g_ii leaves [g_m, g_M].
+/// over the region, and every sample where g_ii leaves joint i's [g_m,i, g_M,i].
 struct ModelCheck {
   Eigen::VectorXd g_diag_min, g_diag_max;
   Eigen::MatrixXd g_min, g_max;
@@ -66,13 +66,25 @@ struct ModelCheck {
 };
 
 /// The set from the config at resolution `refine` (1: as configured; r > 1: r (k - 1) + 1
-/// samples per coordinate). `model` is needed for the model source (may be null
-/// otherwise). `check` (optional) receives the model ranges and violations.
+/// samples per coordinate), with joint i's estimate bounded by [g_lower(i), g_upper(i)]
+/// (paper-notes 8): d_i in [1/g_upper(i), 1/g_lower(i)] (one value when they are equal, a
+/// fixed estimate), g*_i in [g_lower(i), g_upper(i)] for the bounds source, and Assumption 2
+/// checked joint by joint. `model` is needed for the model source (may be null otherwise).
+/// `check` (optional) receives the model ranges and violations. InputError unless
+/// 0 < g_lower(i) <= g_upper(i) for every joint.
+LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model,
+                             const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper, int refine,
+                             ModelCheck* check);
+/// Every joint in [g_m, g_M] (0 < g_m < g_M).
 LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model, double g_m,
                              double g_M, int refine, ModelCheck* check);
 
 /// `count` points drawn uniformly (std::mt19937 with `seed`, deterministic) from the
-/// continuous set the configuration describes.
+/// continuous set the configuration describes (joint i's bounds as in BuildConfiguredSet).
+LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model,
+                              const Eigen::VectorXd& g_lower, const Eigen::VectorXd& g_upper, int count,
+                              unsigned seed);
+/// Every joint in [g_m, g_M].
 LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot::Manipulator* model, double g_m,
                               double g_M, int count, unsigned seed);
 

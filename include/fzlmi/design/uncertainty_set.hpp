@@ -3,7 +3,8 @@
 /// The bounded varying terms of the stability conditions (paper-notes item 6):
 /// Lambda1 = H(q) [Theta_g Psi(q)]^-1 and zeta1 = Lambda1 K, with H the coupling entries
 /// g_ij(q) of M^-1(q) off the diagonal and the approximation errors eps_i of the fuzzy
-/// estimates of g_ii on it, and [Theta_g Psi]^-1 = diag(d_i), d_i in [1/g_M, 1/g_m].
+/// estimates of g_ii on it, and [Theta_g Psi]^-1 = diag(d_i), d_i in [1/g_M,i, 1/g_m,i]
+/// (joint i's bounds of the projection; one shared [g_m, g_M] unless given per joint).
 /// The re-derived observer condition (docs/derivation.md) also needs
 /// Delta = Theta_g-bar Psi [Theta_g Psi]^-1 = diag(g*_i d_i - 1), with g*_i = theta*_gi^T psi_i
 /// = g_ii - eps_i the optimal fuzzy estimate of g_ii.

@@ -31,7 +31,7 @@ class RunMetrics final : public SampleObserver<N> {
   long long samples = 0;
   long long f_projection_samples = 0;  ///< samples where the second line of (11) acted
   long long g_clip_samples = 0;        ///< samples where some theta_g element was held by a bound
-  long long g_hat_clamp_samples = 0;   ///< samples where g_hat_raw left [g_m, g_M]
+  long long g_hat_clamp_samples = 0;   ///< samples where some g_hat_raw left its joint's [g_m,i, g_M,i]
   double t_last = 0;
 
  private:
