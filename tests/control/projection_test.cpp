@@ -60,6 +60,25 @@ TEST(Projection, BoxAndLowerBound14) {
   EXPECT_EQ(d(1), 7.0);   // not at the lower bound: untouched
 }
 
+TEST(Projection, JointBoundIsThePerJointEntryOrTheSharedValue) {
+  EXPECT_EQ(JointBound(Eigen::VectorXd(), 0.5, 1), 0.5);  // empty: every joint has the scalar
+  EXPECT_EQ(JointBound(Eigen::Vector2d(0.5, 1.0), 0.5, 1), 1.0);
+  EXPECT_EQ(JointBound(Eigen::Vector2d(0.5, 1.0), 0.5, 0), 0.5);
+}
+
+/// A zero-width box (g_m,i = g_M,i: a fixed estimate) holds every element whatever W, and
+/// the restoration puts an element that left it back on the point.
+TEST(Projection, AZeroWidthBoxHoldsEveryElement) {
+  Eigen::VectorXd theta = Eigen::VectorXd::Constant(4, 1.5), W(4), d(4);
+  W << 1.0, -1.0, 0.0, 1e6;
+  EXPECT_EQ(ProjectBox(theta, W, 2.0, 1.5, 1.5, d), 3);  // W = 0 gives d = 0 without a hold
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(d(k), 0.0) << k;
+  Eigen::VectorXd off(3);
+  off << 1.4, 1.5, 1.7;
+  EXPECT_NEAR(RestoreBox(1.5, 1.5, off), 0.2, 1e-15);
+  EXPECT_EQ(off, Eigen::VectorXd::Constant(3, 1.5));
+}
+
 /// Adversarial run: random huge W at every step, explicit steps far too long for the
 /// continuous-time law, restoration after every step; the sets must hold at every sample.
 TEST(Projection, InvariantsHoldAtEveryStepUnderAdversarialW) {

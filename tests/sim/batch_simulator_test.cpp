@@ -53,8 +53,18 @@ struct Lane {
 };
 
 /// Scenario k of a set that differs in every per-run setting the batched kernel reads.
-Lane MakeLane(int k, double coupling = 1.0) {
+/// With `per_joint`, each lane also has its own box per joint [g_m,i, g_M,i] (paper-notes 8),
+/// lane 3 a fixed estimate of g_22 (a zero-width box), and fast Theta_g adaptation so that
+/// the boxes act.
+Lane MakeLane(int k, double coupling = 1.0, bool per_joint = false) {
   Scenario sc = Paper();
+  if (per_joint) {
+    Eigen::Vector2d lo(0.5 + 0.05 * k, 0.9 + 0.05 * k), hi(1.1 + 0.1 * k, 2.0 + 0.1 * k);
+    if (k % 4 == 3) lo(1) = hi(1) = 1.4;
+    sc.controller.SetGBounds(lo, hi);
+    sc.simulation.initial.theta_g_joint = Eigen::Vector2d(0.8, 1.4);
+    sc.controller.gamma2 *= 1000;
+  }
   const robot::UncertaintySelection u[] = {robot::UncertaintySelection::kBoth, robot::UncertaintySelection::kTauD,
                                            robot::UncertaintySelection::kTauC, robot::UncertaintySelection::kNone};
   sc.simulation.uncertainty = u[k % 4];
@@ -88,7 +98,7 @@ Lane MakeLane(int k, double coupling = 1.0) {
   const auto& fz = l.loop->fuzzy();
   l.y0 = l.loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
                            Eigen::VectorXd::Constant(fz.total_f_rules(), sc.simulation.initial.theta_f),
-                           Eigen::VectorXd::Constant(fz.total_g_rules(), sc.simulation.initial.theta_g));
+                           sc.simulation.initial.StackedThetaG(fz));
   return l;
 }
 
@@ -169,6 +179,63 @@ TEST(SimulateBatch, FourDifferentRunsEqualTheScalarPathBitForBit) {
       restorations += r.restorations;
     }
     EXPECT_GT(restorations, 0);  // the batched Restore is exercised
+  }
+}
+
+TEST(SimulateBatch, PerJointBoundsInEveryLaneEqualTheScalarPathBitForBit) {
+  for (auto variant : Variants()) {
+    std::vector<Lane> lanes;
+    for (int k = 0; k < 4; ++k) lanes.push_back(MakeLane(k, k == 1 ? 0.6 : 1.0, true));
+    ASSERT_TRUE(lanes[0].loop->controller().PerJointGBounds());
+    ASSERT_EQ(lanes[3].loop->controller().GLower(1), lanes[3].loop->controller().GUpper(1));
+    const auto s = CompareWithScalar(lanes, Options(), variant);
+    long long restorations = 0;
+    for (const auto& r : s) {
+      EXPECT_EQ(r.termination, Termination::kCompleted);
+      restorations += r.restorations;
+    }
+    EXPECT_GT(restorations, 0);
+    // Lanes with per-joint boxes next to lanes with the shared one, in one batch.
+    std::vector<Lane> mixed;
+    for (int k = 0; k < 4; ++k) mixed.push_back(MakeLane(k + 2, 1.0, k % 2 == 0));
+    CompareWithScalar(mixed, Options(0.5), variant);
+  }
+}
+
+/// Each lane's theta_g,i in its own lane's box at every sample of the batched run.
+TEST(SimulateBatch, EachLaneKeepsItsOwnJointBoxes) {
+  struct Box final : SampleObserver<2> {
+    explicit Box(const control::ControllerConfig& c) : c(c) {}
+    void OnSample(const ClosedLoopSample<2>& s) override {
+      const auto tg = s.ThetaG();
+      for (int i = 0; i < 2; ++i) {
+        const auto tgi = tg.segment(9 * i, 9);
+        if (tgi.minCoeff() < c.GLower(i) || tgi.maxCoeff() > c.GUpper(i)) ++violations;
+        if (s.g_hat(i) < c.GLower(i) || s.g_hat(i) > c.GUpper(i)) ++violations;
+        if (tgi.maxCoeff() == c.GUpper(i) || tgi.minCoeff() == c.GLower(i)) ++on_bound;
+      }
+    }
+    const control::ControllerConfig& c;
+    long long violations = 0, on_bound = 0;
+  };
+  std::vector<Lane> lanes;
+  for (int k = 0; k < 4; ++k) lanes.push_back(MakeLane(k, 1.0, true));
+  std::vector<ClosedLoop<2>*> loops;
+  std::vector<Eigen::VectorXd> y0;
+  std::vector<std::unique_ptr<Box>> boxes;
+  std::vector<std::vector<SampleObserver<2>*>> obs;
+  for (auto& l : lanes) {
+    loops.push_back(l.loop.get());
+    y0.push_back(l.y0);
+    boxes.push_back(std::make_unique<Box>(l.loop->controller()));
+    obs.push_back({boxes.back().get()});
+  }
+  for (auto variant : Variants()) {
+    internal::SimulateBatchWith(variant, loops, y0, Options(1.0), obs, {});
+    for (std::size_t l = 0; l < lanes.size(); ++l) {
+      EXPECT_EQ(boxes[l]->violations, 0) << "lane " << l;
+      EXPECT_GT(boxes[l]->on_bound, 0) << "lane " << l;
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "fzlmi/core/error.hpp"
@@ -10,6 +11,7 @@
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "support/files.hpp"
 
 namespace fzlmi::sim {
 namespace {
@@ -152,7 +154,7 @@ TEST(ClosedLoop, PaperThetaG0IsOutsideTheFrobeniusSet) {
   sc.controller.theta_g_bound = control::ThetaGBound::kFrobenius;
   // Every element 1: |Theta_g(0)| = sqrt(18) = 4.24 > g_M = 2.5 (paper-notes 3b).
   EXPECT_THROW(BuildScenario(sc), InputError);
-  sc.controller.g_m = 0.7;  // 0.7 sqrt(18) = 2.97 > 2.5: the set is empty
+  sc.controller.SetGBounds(0.7, 2.5);  // 0.7 sqrt(18) = 2.97 > 2.5: the set is empty
   sc.simulation.initial.theta_g = 0.7;
   EXPECT_THROW(BuildScenario(sc), InputError);
 }
@@ -281,6 +283,242 @@ TEST(ClosedLoop, DivergenceStopsTheRunWithAStatus) {
   SimulationOptions o = sc.simulation.options;
   o.integrator = IntegratorKind::kDopri5;
   EXPECT_TRUE(Simulate<2>(*built.loop, built.y0, o, {}).diverged());
+}
+
+// ---- per-joint bounds [g_m,i, g_M,i] (paper-notes 8) ----
+
+// Section 5's arm has g_11 in [0.5, 1] and g_22 = 2 g_11 in [1, 2]: one box per joint around
+// each, theta_g(0) inside each (not on a bound).
+Scenario PerJoint() {
+  Scenario sc = Paper();
+  sc.controller.SetGBounds(Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.0, 2.0));
+  sc.simulation.initial.theta_g_joint = Eigen::Vector2d(0.75, 1.5);
+  return sc;
+}
+
+/// Joint i's theta_g,i and g-hat_i against joint i's own box at every sample, with the range
+/// each joint's elements visited.
+class JointBoxChecker final : public SampleObserver<2> {
+ public:
+  JointBoxChecker(const ClosedLoop<2>& loop) : loop_(loop) {}
+  void OnSample(const ClosedLoopSample<2>& s) override {
+    const auto& c = loop_.controller();
+    const auto& go = loop_.fuzzy().g_offsets();
+    const auto tg = s.ThetaG();
+    ++samples;
+    for (int i = 0; i < 2; ++i) {
+      const auto tgi = tg.segment(go[i], go[i + 1] - go[i]);
+      const double lo = c.GLower(i), hi = c.GUpper(i);
+      if (tgi.minCoeff() < lo * (1 - 1e-12) || tgi.maxCoeff() > hi * (1 + 1e-12)) ++violations;
+      if (s.g_hat(i) < lo || s.g_hat(i) > hi) ++violations;
+      min_el[i] = std::min(min_el[i], tgi.minCoeff());
+      max_el[i] = std::max(max_el[i], tgi.maxCoeff());
+      if (s.t > 0 && (tgi.minCoeff() == lo || tgi.maxCoeff() == hi)) ++on_bound[i];
+    }
+  }
+  const ClosedLoop<2>& loop_;
+  long long samples = 0, violations = 0, on_bound[2] = {0, 0};
+  double min_el[2] = {1e300, 1e300}, max_el[2] = {-1e300, -1e300};
+};
+
+TEST(ClosedLoop, EachJointsBoxHoldsAtEverySampleWithAggressiveAdaptation) {
+  for (auto form : {control::ProjectionForm::kStandard, control::ProjectionForm::kPrinted}) {
+    for (bool specialised : {true, false}) {
+      Scenario sc = PerJoint();
+      sc.simulation.reference.kind = Reference::Kind::kTracking;
+      sc.simulation.uncertainty = robot::UncertaintySelection::kBoth;
+      sc.simulation.options.t_end = 2.0;
+      sc.controller.gamma1 = 1000.0;
+      sc.controller.gamma2 = 100.0;
+      sc.controller.projection = form;
+      auto built = BuildScenario(sc);
+      built.loop->set_specialised(specialised);
+      JointBoxChecker box(*built.loop);
+      InvariantChecker inv(*built.loop);  // ParametersInSet, u of (37), the model
+      const auto sum = Simulate<2>(*built.loop, built.y0, sc.simulation.options, {&box, &inv});
+      const std::string what = std::string(control::ToString(form)) + (specialised ? "/fixed" : "/general");
+      EXPECT_EQ(sum.termination, Termination::kCompleted) << what;
+      EXPECT_EQ(box.samples, 20001) << what;
+      EXPECT_EQ(box.violations, 0) << what;
+      EXPECT_EQ(inv.violations, 0) << what;
+      EXPECT_GT(sum.restorations, 0) << what;
+      // Both joints' own bounds act (a shared box would not stop joint 2 at 1 or joint 1 at 1).
+      EXPECT_GT(box.on_bound[0], 0) << what;
+      EXPECT_GT(box.on_bound[1], 0) << what;
+      EXPECT_EQ(box.min_el[1], 1.0) << what;  // joint 2 held on its own lower bound
+    }
+  }
+  // The control experiment: with the shared box [0.5, 2] (the per-joint boxes' hull) joint 2's
+  // elements do go below 1, so the per-joint run above is held by joint 2's own bound.
+  Scenario sc = PerJoint();
+  sc.controller.SetGBounds(0.5, 2.0);
+  sc.simulation.reference.kind = Reference::Kind::kTracking;
+  sc.simulation.uncertainty = robot::UncertaintySelection::kBoth;
+  sc.simulation.options.t_end = 2.0;
+  sc.controller.gamma1 = 1000.0;
+  sc.controller.gamma2 = 100.0;
+  auto built = BuildScenario(sc);
+  JointBoxChecker box(*built.loop);
+  Simulate<2>(*built.loop, built.y0, sc.simulation.options, {&box});
+  EXPECT_LT(box.min_el[1], 1.0);
+}
+
+TEST(ClosedLoop, SpecialisedKernelEqualsTheGeneralPathBitForBitWithPerJointBounds) {
+  for (int variant = 0; variant < 4; ++variant) {
+    Scenario sc = PerJoint();
+    sc.simulation.reference.kind = Reference::Kind::kTracking;
+    sc.simulation.uncertainty = robot::UncertaintySelection::kBoth;
+    sc.simulation.options.t_end = 2.0;
+    sc.controller.gamma1 *= 1000;  // the boxes and the ball active often
+    sc.controller.gamma2 *= 1000;
+    if (variant == 1) sc.controller.projection = control::ProjectionForm::kPrinted;
+    if (variant == 2) sc.simulation.mode = ControlMode::kState;
+    if (variant == 3) {  // joint 2's estimate fixed
+      sc.controller.SetGBounds(Eigen::Vector2d(0.5, 1.5), Eigen::Vector2d(1.0, 1.5));
+      sc.simulation.initial.theta_g_joint = Eigen::Vector2d(0.75, 1.5);
+    }
+    auto fast = BuildScenario(sc);
+    auto general = BuildScenario(sc);
+    ASSERT_TRUE(fast.loop->specialised());
+    general.loop->set_specialised(false);
+    SampleLog a, b;
+    Eigen::VectorXd ya, yb;
+    const auto sa = Simulate<2>(*fast.loop, fast.y0, sc.simulation.options, {&a}, &ya);
+    const auto sb = Simulate<2>(*general.loop, general.y0, sc.simulation.options, {&b}, &yb);
+    EXPECT_EQ(sa.termination, Termination::kCompleted) << "variant " << variant;
+    EXPECT_GT(sa.restorations, 0) << "variant " << variant;
+    EXPECT_EQ(sa.restorations, sb.restorations);
+    EXPECT_EQ(sa.max_restoration, sb.max_restoration);
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    for (std::size_t k = 0; k < a.rows.size(); ++k) ASSERT_EQ(a.rows[k], b.rows[k]) << "variant " << variant << " sample " << k;
+    EXPECT_EQ(ya, yb);
+    // The dynamic-size loop takes the general path too.
+    auto dyn = std::make_shared<robot::DynamicManipulator<2>>(fast.arm);
+    ClosedLoop<Eigen::Dynamic> loop(dyn, fuzzy::FuzzyRuleBases(sc.fuzzy), sc.controller, sc.simulation.reference,
+                                    sc.simulation.mode);
+    Eigen::VectorXd yd;
+    Simulate<Eigen::Dynamic>(loop, fast.y0, sc.simulation.options, {}, &yd);
+    EXPECT_LT((ya - yd).cwiseAbs().maxCoeff(), 1e-9) << "variant " << variant;
+  }
+}
+
+TEST(ClosedLoop, AListOfEqualBoundsGivesTheNumbersOfTheScalarConfig) {
+  const std::string text = testing::Slurp(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
+  auto replace = [](std::string t, const std::string& a, const std::string& b) {
+    const auto at = t.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    return t.replace(at, a.size(), b);
+  };
+  const std::string listed =
+      replace(replace(replace(text, "  g_m: 0.5\n", "  g_m: [0.5, 0.5]\n"), "  g_M: 2.5\n", "  g_M: [2.5, 2.5]\n"),
+              "    theta_g: 1.0 ", "    theta_g: [1.0, 1.0] ");
+  Scenario a = ReadScenario(io::Config::Parse(text, "scalar.yaml"));
+  Scenario b = ReadScenario(io::Config::Parse(listed, "listed.yaml"));
+  EXPECT_EQ(b.simulation.initial.theta_g_joint.size(), 2);
+  for (Scenario* sc : {&a, &b}) {
+    sc->simulation.reference.kind = Reference::Kind::kTracking;
+    sc->simulation.options.t_end = 1.0;
+    sc->controller.gamma2 *= 1000;
+  }
+  auto ba = BuildScenario(a), bb = BuildScenario(b);
+  EXPECT_EQ(ba.y0, bb.y0);
+  SampleLog la, lb;
+  Eigen::VectorXd ya, yb;
+  Simulate<2>(*ba.loop, ba.y0, a.simulation.options, {&la}, &ya);
+  Simulate<2>(*bb.loop, bb.y0, b.simulation.options, {&lb}, &yb);
+  ASSERT_EQ(la.rows.size(), lb.rows.size());
+  for (std::size_t k = 0; k < la.rows.size(); ++k) ASSERT_EQ(la.rows[k], lb.rows[k]) << "sample " << k;
+  EXPECT_EQ(ya, yb);
+}
+
+TEST(ClosedLoop, AZeroWidthBoxFixesThatJointsEstimate) {
+  // g_m,2 = g_M,2 = 1.5: g-hat_2 = 1.5 at every sample, theta_g,2 never moves, joint 1 adapts.
+  const std::string text = testing::Slurp(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
+  std::string t = text;
+  t.replace(t.find("  g_m: 0.5\n"), 11, "  g_m: [0.5, 1.5]\n");
+  t.replace(t.find("  g_M: 2.5\n"), 11, "  g_M: [2.5, 1.5]\n");
+  t.replace(t.find("    theta_g: 1.0 "), 17, "    theta_g: [1.0, 1.5] ");
+  for (auto form : {control::ProjectionForm::kStandard, control::ProjectionForm::kPrinted}) {
+    for (bool specialised : {true, false}) {
+      Scenario sc = ReadScenario(io::Config::Parse(t, "fixed.yaml"));
+      ASSERT_EQ(sc.controller.GLower(1), 1.5);
+      ASSERT_EQ(sc.controller.GUpper(1), 1.5);
+      sc.controller.projection = form;
+      sc.simulation.reference.kind = Reference::Kind::kTracking;
+      sc.simulation.options.t_end = 2.0;
+      sc.controller.gamma2 *= 100;
+      auto built = BuildScenario(sc);
+      built.loop->set_specialised(specialised);
+      struct Fixed final : SampleObserver<2> {
+        long long samples = 0, moved = 0, not_fixed = 0;
+        double joint1_change = 0.0;
+        void OnSample(const ClosedLoopSample<2>& s) override {
+          ++samples;
+          const auto tg = s.ThetaG();
+          for (int k = 9; k < 18; ++k) moved += tg(k) != 1.5;
+          not_fixed += s.g_hat(1) != 1.5;
+          for (int k = 0; k < 9; ++k) joint1_change = std::max(joint1_change, std::abs(tg(k) - 1.0));
+        }
+      } obs;
+      JointBoxChecker box(*built.loop);
+      const auto sum = Simulate<2>(*built.loop, built.y0, sc.simulation.options, {&obs, &box});
+      EXPECT_EQ(sum.termination, Termination::kCompleted);
+      EXPECT_EQ(obs.samples, 20001);
+      EXPECT_EQ(obs.moved, 0);      // theta_g,2 exactly 1.5 in every element at every sample
+      EXPECT_EQ(obs.not_fixed, 0);  // g-hat_2 exactly 1.5
+      EXPECT_GT(obs.joint1_change, 1e-3);
+      EXPECT_EQ(box.violations, 0);
+      // The law itself holds theta_g,2 (not only the restoration after a step): its derivative
+      // is exactly 0 wherever the loop is, while joint 1's is not.
+      std::mt19937 rng(7);
+      std::uniform_real_distribution<double> U(-3.0, 3.0);
+      Eigen::VectorXd y = built.y0, dy(y.size());
+      const Eigen::Index g0 = built.loop->theta_g_offset();
+      double joint1 = 0.0;
+      for (int k = 0; k < 50; ++k) {
+        for (int j = 0; j < 8; ++j) y(j) = U(rng);
+        built.loop->Derivative(0.1 * k, y, &dy);
+        for (int e = 9; e < 18; ++e) ASSERT_EQ(dy(g0 + e), 0.0) << "state " << k << " element " << e;
+        joint1 = std::max(joint1, dy.segment(g0, 9).cwiseAbs().maxCoeff());
+      }
+      EXPECT_GT(joint1, 0.0);
+    }
+  }
+}
+
+TEST(ClosedLoop, ParametersInSetMakeStateAndRestoreUseEachJointsBox) {
+  Scenario sc = PerJoint();
+  auto built = BuildScenario(sc);
+  for (bool specialised : {true, false}) {
+    ClosedLoop<2>& loop = *built.loop;
+    loop.set_specialised(specialised);
+    const Eigen::Index g0 = loop.theta_g_offset();
+    Eigen::VectorXd y = built.y0;
+    EXPECT_TRUE(loop.ParametersInSet(y));
+    y(g0 + 2) = 1.2;  // joint 1 above its 1.0, inside the hull [0.5, 2]
+    EXPECT_FALSE(loop.ParametersInSet(y));
+    y(g0 + 11) = 0.9;  // joint 2 below its 1.0
+    EXPECT_NEAR(loop.Restore(&y), 0.2, 1e-15);  // joint 1's 1.2 - 1 (joint 2's is 0.1)
+    EXPECT_EQ(y(g0 + 2), 1.0);
+    EXPECT_EQ(y(g0 + 11), 1.0);
+    EXPECT_TRUE(loop.ParametersInSet(y));
+    Eigen::VectorXd z = built.y0;
+    z(g0 + 4) = 1.3;
+    z(g0 + 13) = 0.6;
+    const double worst = loop.Restore(&z);
+    EXPECT_NEAR(worst, 0.4, 1e-15);  // joint 2's 1 - 0.6
+    EXPECT_EQ(z(g0 + 4), 1.0);
+    EXPECT_EQ(z(g0 + 13), 1.0);
+  }
+  const auto& fz = built.loop->fuzzy();
+  Eigen::VectorXd tg = Eigen::VectorXd::Constant(fz.total_g_rules(), 1.0);
+  tg.head(9).setConstant(1.5);  // joint 1 above its box
+  EXPECT_THROW(built.loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
+                                     Eigen::VectorXd::Zero(fz.total_f_rules()), tg),
+               InputError);
+  EXPECT_NO_THROW(built.loop->MakeState(sc.simulation.initial.x, sc.simulation.initial.x_hat,
+                                        Eigen::VectorXd::Zero(fz.total_f_rules()),
+                                        sc.simulation.initial.StackedThetaG(fz)));
 }
 
 TEST(SimulationOptions, Validation) {
