@@ -55,6 +55,39 @@ TEST(CertificateView, ReadsWhatTheDesignLibraryWrites) {
   EXPECT_TRUE(v.bound_inputs.elementwise);
 }
 
+TEST(CertificateView, PerJointBoundsReadBackAndAreOptional) {
+  // The fixtures predate per-joint bounds: every joint has [g_m, g_M].
+  const CertificateView old = testing::SfCertificate();
+  EXPECT_EQ(old.bound_inputs.g_m_joint.size(), 0);
+  nlohmann::json j = testing::FixtureJson("paper_sf_certificate.json");
+  j["bound_inputs"]["g_m_joint"] = {0.5, 1.0};
+  j["bound_inputs"]["g_M_joint"] = {1.0, 2.5};
+  const CertificateView v = ReadCertificateJson(j.dump(), "pj.json");
+  EXPECT_EQ(v.bound_inputs.g_m_joint, Eigen::Vector2d(0.5, 1.0));
+  EXPECT_EQ(v.bound_inputs.g_M_joint, Eigen::Vector2d(1.0, 2.5));
+  struct Bad {
+    const char* key;
+    nlohmann::json value;
+    const char* named;
+  };
+  for (const Bad& b : {Bad{"g_M_joint", nlohmann::json::array({1.0}), "bound_inputs.g_M_joint"},
+                       Bad{"g_M_joint", nlohmann::json::array({1.0, 0.9}), "bound_inputs.g_M_joint"},
+                       Bad{"g_m_joint", nlohmann::json::array({0.6, 1.0}), "bound_inputs.g_m_joint"},
+                       Bad{"g_m_joint", "low", "bound_inputs.g_m_joint"}}) {
+    nlohmann::json k = j;
+    k["bound_inputs"][b.key] = b.value;
+    try {
+      ReadCertificateJson(k.dump(), "pj.json");
+      ADD_FAILURE() << b.key << " " << b.value.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("pj.json: key '") + b.named), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json half = testing::FixtureJson("paper_sf_certificate.json");
+  half["bound_inputs"]["g_m_joint"] = {0.5, 1.0};  // g_M_joint missing
+  EXPECT_THROW(ReadCertificateJson(half.dump(), "half.json"), InputError);
+}
+
 TEST(CertificateView, FixturesReadAndMalformedInputNamesTheKey) {
   const CertificateView obd = testing::ObdCertificate();
   EXPECT_TRUE(obd.observer());

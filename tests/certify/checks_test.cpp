@@ -1,7 +1,9 @@
 // The per-sample checks: ratios, violations, the transient derived from the Lyapunov data.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "fzlmi/certify/checks.hpp"
 
@@ -118,6 +120,100 @@ TEST(Checks, FrobeniusReadingUsesTheNorm) {
   s.theta_g_norm = 2.6;  // elements fine, norm above g_M
   rc.Observe(s);
   EXPECT_TRUE(rc.violated());
+}
+
+// Per-joint boxes (paper-notes 8): joint 1 in [0.5, 1], joint 2 in [1, 2.5].
+CertifiedClaims PerJointClaims() {
+  CertifiedClaims c = Claims();
+  c.g_m_joint = Eigen::Vector2d(0.5, 1.0);
+  c.g_M_joint = Eigen::Vector2d(1.0, 2.5);
+  return c;
+}
+
+CheckSample PerJointSample(double t, double min1, double max1, double min2, double max2) {
+  CheckSample s = Good(t);
+  s.theta_g_min_joint = Eigen::Vector2d(min1, min2);
+  s.theta_g_max_joint = Eigen::Vector2d(max1, max2);
+  s.theta_g_min = std::min(min1, min2);
+  s.theta_g_max = std::max(max1, max2);
+  return s;
+}
+
+TEST(Checks, ThetaGIsCheckedAgainstEachJointsOwnBox) {
+  std::string why;
+  ASSERT_TRUE(PerJointClaims().IsValid(&why)) << why;
+  // Inside each box: the largest ratio is joint 2's 2.0 / 2.5 against 0.5 / 0.7, 0.9 / 1, 1 / 1.2.
+  RunChecker ok(PerJointClaims(), Eigen::Vector2d(1.0, 0.0));
+  ok.Observe(PerJointSample(0.0, 0.7, 0.9, 1.2, 2.0));
+  EXPECT_FALSE(ok.violated());
+  EXPECT_DOUBLE_EQ(ok.last_ratio(CheckKind::kThetaG), 0.9);
+  // Joint 1 at 1.2 is inside the hull [0.5, 2.5] but above its own 1: violated.
+  RunChecker up(PerJointClaims(), Eigen::Vector2d(1.0, 0.0));
+  up.Observe(PerJointSample(0.5, 0.7, 1.2, 1.2, 2.0));
+  EXPECT_TRUE(up.violated());
+  EXPECT_DOUBLE_EQ(up.worst()[static_cast<size_t>(CheckKind::kThetaG)].ratio, 1.2);
+  // Joint 2 at 0.8, above the hull's 0.5, below its own 1: violated (ratio 1 / 0.8).
+  RunChecker down(PerJointClaims(), Eigen::Vector2d(1.0, 0.0));
+  down.Observe(PerJointSample(0.5, 0.7, 0.9, 0.8, 2.0));
+  EXPECT_TRUE(down.violated());
+  EXPECT_DOUBLE_EQ(down.worst()[static_cast<size_t>(CheckKind::kThetaG)].ratio, 1.0 / 0.8);
+  // Without the per-joint ranges the sample can only be compared with the hull.
+  RunChecker hull(PerJointClaims(), Eigen::Vector2d(1.0, 0.0));
+  CheckSample overall = PerJointSample(0.5, 0.7, 1.2, 1.2, 2.0);
+  overall.theta_g_min_joint.resize(0);
+  overall.theta_g_max_joint.resize(0);
+  hull.Observe(overall);
+  EXPECT_FALSE(hull.violated());
+  // A sample for another joint count is an error, not a silent pass.
+  RunChecker three(PerJointClaims(), Eigen::Vector2d(1.0, 0.0));
+  CheckSample s3 = Good(0.0);
+  s3.theta_g_min_joint = Eigen::Vector3d(1, 1, 1);
+  s3.theta_g_max_joint = Eigen::Vector3d(1, 1, 1);
+  EXPECT_THROW(three.Observe(s3), std::invalid_argument);
+}
+
+TEST(Checks, SharedClaimsGiveTheOverallRatioWhateverTheSamplesJoints) {
+  // [0.5, 2.5] for every joint: per-joint ranges give exactly the overall ratio.
+  for (const auto& r : {std::array<double, 4>{0.7, 0.9, 1.2, 2.0}, {0.45, 0.9, 1.2, 2.6}, {0.6, 2.4, 0.55, 1.0}}) {
+    RunChecker a(Claims(), Eigen::Vector2d(1.0, 0.0)), b(Claims(), Eigen::Vector2d(1.0, 0.0));
+    CheckSample with = PerJointSample(0.0, r[0], r[1], r[2], r[3]);
+    CheckSample without = with;
+    without.theta_g_min_joint.resize(0);
+    without.theta_g_max_joint.resize(0);
+    a.Observe(with);
+    b.Observe(without);
+    EXPECT_EQ(a.last_ratio(CheckKind::kThetaG), b.last_ratio(CheckKind::kThetaG));
+  }
+}
+
+TEST(Checks, AFixedEstimateIsOnItsBoundNotBeyondIt) {
+  CertifiedClaims c = Claims();
+  c.g_m_joint = Eigen::Vector2d(0.5, 1.5);
+  c.g_M_joint = Eigen::Vector2d(2.5, 1.5);
+  std::string why;
+  ASSERT_TRUE(c.IsValid(&why)) << why;
+  RunChecker rc(c, Eigen::Vector2d(1.0, 0.0));
+  rc.Observe(PerJointSample(0.0, 0.7, 2.0, 1.5, 1.5));
+  EXPECT_FALSE(rc.violated());
+  EXPECT_DOUBLE_EQ(rc.last_ratio(CheckKind::kThetaG), 1.0);
+  rc.Observe(PerJointSample(0.1, 0.7, 2.0, 1.5, 1.5 + 1e-6));
+  EXPECT_TRUE(rc.violated());
+}
+
+TEST(Checks, PerJointClaimsMustLieInTheirHull) {
+  std::string why;
+  CertifiedClaims c = PerJointClaims();
+  c.g_M_joint(1) = 3.0;  // above g_M = 2.5
+  EXPECT_FALSE(c.IsValid(&why));
+  c = PerJointClaims();
+  c.g_m_joint(0) = 1.5;  // above its upper 1
+  EXPECT_FALSE(c.IsValid(&why));
+  c = PerJointClaims();
+  c.g_M_joint.resize(1);
+  EXPECT_FALSE(c.IsValid(&why));
+  c = PerJointClaims();
+  c.theta_g_elementwise = false;  // the Frobenius set is shared
+  EXPECT_FALSE(c.IsValid(&why));
 }
 
 TEST(Checks, RatioConventions) {

@@ -213,6 +213,58 @@ TEST(Verifier, CertificateAndConfigMustDescribeTheSameLoop) {
   }
 }
 
+// A certificate and a config with per-joint boxes [g_m,i, g_M,i] (paper-notes 8).
+CertificateView PerJointSf() {
+  CertificateView cert = SfCertificate();
+  cert.bound_inputs.g_m_joint = Eigen::Vector2d(0.5, 1.0);
+  cert.bound_inputs.g_M_joint = Eigen::Vector2d(1.0, 2.5);
+  return cert;
+}
+
+sim::Scenario PerJointScenario() {
+  sim::Scenario sc = testing::PaperScenario();
+  sc.controller.SetGBounds(Eigen::Vector2d(0.5, 1.0), Eigen::Vector2d(1.0, 2.5));
+  return sc;
+}
+
+TEST(Verifier, PerJointBoundsMustBeTheCertificatesJointByJoint) {
+  // Same hull [0.5, 2.5], different joints: refused, naming the joint.
+  sim::Scenario sc = testing::PaperScenario();
+  sc.controller.SetGBounds(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(1.0, 2.5));
+  try {
+    Verifier v(sc, PerJointSf(), FastSettings(sc, 4));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.g_m (joint 2)"), std::string::npos) << e.what();
+  }
+  // A certificate without per-joint bounds has [g_m, g_M] for every joint.
+  const sim::Scenario pj = PerJointScenario();
+  try {
+    Verifier v(pj, SfCertificate(), FastSettings(pj, 4));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(joint "), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Verifier(pj, PerJointSf(), FastSettings(pj, 4)));
+}
+
+TEST(Verifier, PerJointCampaignKeepsEachJointInItsBoxAndBatchesBitForBit) {
+  const sim::Scenario sc = PerJointScenario();
+  VerifySettings s = FastSettings(sc, 10);
+  s.t_end = 1.0;
+  const Verifier v(sc, PerJointSf(), s);
+  EXPECT_EQ(v.claims().g_m_joint, Eigen::Vector2d(0.5, 1.0));
+  RunnerOptions two;
+  two.jobs = 2;
+  const CampaignResult r = v.Run(two);
+  const CheckWorst& w = r.worst[static_cast<size_t>(CheckKind::kThetaG)];
+  EXPECT_EQ(w.violations, 0);
+  EXPECT_GT(w.samples, 10 * 900);
+  // theta_g(0) = 1 sits on joint 1's upper and joint 2's lower bound: ratio 1, not above.
+  EXPECT_NEAR(w.ratio, 1.0, 1e-12);
+  for (int i = 0; i < 10; ++i) ExpectSameRun(r.per_run[static_cast<size_t>(i)], v.RunOne(i), "run " + std::to_string(i));
+}
+
 TEST(Verifier, ModelDrawsAreKeptInsideTheCertificatesSet) {
   // The sf fixture certifies SPEC's paper:9,3,3 (nominal arm: g12 in [-1, 1]); the obd one
   // paper:5,2,2, whose Delta also needs g* = g_ii - eps in its range.

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -98,6 +100,56 @@ TEST(SimulateCommand, WritesTheOutputsAndTwoRunsAreByteIdentical) {
   fs::remove_all(b);
 }
 
+TEST(SimulateCommand, PerJointBoundsAreReportedAndKept) {
+  // Section 5's arm: g_11 in [0.5, 1], g_22 = 2 g_11 in [1, 2]; theta_g(0) inside each box.
+  std::string text = ReadFile(PaperConfig());
+  for (auto [from, to] : {std::pair<std::string, std::string>{"  g_m: 0.5\n", "  g_m: [0.5, 1.0]\n"},
+                          {"  g_M: 2.5\n", "  g_M: [1.0, 2.0]\n"},
+                          {"    theta_g: 1.0 ", "    theta_g: [0.75, 1.5] "}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const fs::path cfg = Scratch("per_joint.yaml"), a = Scratch("per_joint");
+  std::ofstream(cfg) << text;
+  ASSERT_EQ(RunCli(cfg.string() + " --reference tracking --t-end 2 --no-plots --out " + a.string()).status, 0);
+  const auto j = nlohmann::json::parse(ReadFile(a / "summary.json"));
+  const auto& ad = j["adaptation"];
+  EXPECT_EQ(ad["g_m"], 0.5);
+  EXPECT_EQ(ad["g_M"], 2.0);
+  EXPECT_EQ(ad["g_bounds_per_joint"], true);
+  EXPECT_EQ(ad["g_m_joint"], nlohmann::json::parse("[0.5, 1.0]"));
+  EXPECT_EQ(ad["g_M_joint"], nlohmann::json::parse("[1.0, 2.0]"));
+  EXPECT_EQ(ad["theta_g0"], nlohmann::json::parse("[0.75, 1.5]"));
+  // g-hat_2 column of the trajectory inside [1, 2], g-hat_1 inside [0.5, 1].
+  std::istringstream csv(ReadFile(a / "trajectory.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 21u);
+    EXPECT_GE(v[17], 0.5);
+    EXPECT_LE(v[17], 1.0);
+    EXPECT_GE(v[18], 1.0);
+    EXPECT_LE(v[18], 2.0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 201);
+  // A scalar config reports the same bound for every joint.
+  const fs::path b = Scratch("scalar_joint");
+  ASSERT_EQ(RunCli(PaperConfig() + " --t-end 0.01 --no-plots --out " + b.string()).status, 0);
+  const auto k = nlohmann::json::parse(ReadFile(b / "summary.json"));
+  EXPECT_EQ(k["adaptation"]["g_bounds_per_joint"], false);
+  EXPECT_EQ(k["adaptation"]["g_m_joint"], nlohmann::json::parse("[0.5, 0.5]"));
+  EXPECT_EQ(k["adaptation"]["theta_g0"], 1.0);
+  fs::remove_all(a);
+  fs::remove_all(b);
+  fs::remove(cfg);
+}
+
 TEST(SimulateCommand, FlagsOverrideTheConfig) {
   const fs::path a = Scratch("flags");
   ASSERT_EQ(RunCli(PaperConfig() + " --mode state --uncertainty tau_d --integrator dopri5 --t-end 1 --no-plots --out " +
@@ -138,6 +190,13 @@ TEST(SimulateCommand, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {"frobenius_theta_g0", "theta_g_bound: elementwise", "theta_g_bound: frobenius", "simulation.initial.theta_g"},
       {"theta_g0_range", "    theta_g: 1.0 ", "    theta_g: 3.0 ", "simulation.initial.theta_g"},
       {"theta_f0_norm", "    theta_f: 0.0 ", "    theta_f: 5.0 ", "simulation.initial.theta_f"},
+      // Per-joint bounds (paper-notes 8): the key, the element and the joint.
+      {"g_joint_order", "  g_M: 2.5", "  g_M: [2.5, 0.4]", "key 'controller.g_M[1]': joint 2"},
+      {"g_joint_count", "  g_m: 0.5", "  g_m: [0.5, 0.5, 0.5]", "key 'controller.g_m'"},
+      {"g_joint_zero", "  g_m: 0.5", "  g_m: [0.0, 0.5]", "key 'controller.g_m[0]': joint 1"},
+      {"theta_g0_outside_joint_box", "  g_M: 2.5", "  g_M: [2.5, 0.9]", "key 'simulation.initial.theta_g': joint 2"},
+      {"theta_g0_joint_range", "    theta_g: 1.0 ", "    theta_g: [1.0, 3.0] ", "key 'simulation.initial.theta_g[1]': joint 2"},
+      {"theta_g0_joint_count", "    theta_g: 1.0 ", "    theta_g: [1.0] ", "key 'simulation.initial.theta_g'"},
       {"negative_set_point", "  set_point: [0.0, 0.0]", "  set_point: [0.0, .inf]", "simulation.set_point"},
       {"missing_masses", "  masses: [1.0, 1.0]           # m1, m2 (kg)\n", "", "robot.masses"},
   };

@@ -1,0 +1,115 @@
+// A scenario read from one config: simulation.initial.theta_g as a number or per joint,
+// checked against each joint's box [g_m,i, g_M,i] (paper-notes 8) at the key that sets it.
+#include "fzlmi/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fzlmi/core/error.hpp"
+#include "fzlmi/io/config.hpp"
+#include "support/files.hpp"
+
+namespace fzlmi::sim {
+namespace {
+
+// The paper's config with each `from` replaced by its `to`.
+std::string Paper(const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+  std::string text = testing::Slurp(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+Scenario Read(const std::string& text) { return ReadScenario(io::Config::Parse(text, "sc.yaml")); }
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    Read(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::pair<std::string, std::string> kPerJointLower{"  g_m: 0.5\n", "  g_m: [0.5, 1.0]\n"};
+const std::pair<std::string, std::string> kPerJointUpper{"  g_M: 2.5\n", "  g_M: [1.0, 2.0]\n"};
+
+TEST(Scenario, InitialThetaGIsANumberForEveryJointOrAListPerJoint) {
+  const Scenario a = Read(Paper());
+  EXPECT_EQ(a.simulation.initial.theta_g, 1.0);
+  EXPECT_EQ(a.simulation.initial.theta_g_joint.size(), 0);
+  EXPECT_EQ(a.simulation.initial.ThetaG(1), 1.0);
+  const Scenario b = Read(Paper({kPerJointLower, kPerJointUpper, {"    theta_g: 1.0 ", "    theta_g: [0.75, 1.5] "}}));
+  ASSERT_EQ(b.simulation.initial.theta_g_joint.size(), 2);
+  EXPECT_EQ(b.simulation.initial.ThetaG(0), 0.75);
+  EXPECT_EQ(b.simulation.initial.ThetaG(1), 1.5);
+  const fuzzy::FuzzyRuleBases rb(b.fuzzy);
+  const Eigen::VectorXd stacked = b.simulation.initial.StackedThetaG(rb);
+  ASSERT_EQ(stacked.size(), 18);
+  EXPECT_EQ(stacked.head(9), Eigen::VectorXd::Constant(9, 0.75));
+  EXPECT_EQ(stacked.tail(9), Eigen::VectorXd::Constant(9, 1.5));
+  const BuiltScenario built = BuildScenario(b);
+  EXPECT_EQ(built.y0.tail(18), stacked);
+  // A scenario built by hand: the number, every joint.
+  Scenario c = a;
+  c.simulation.initial.theta_g = 0.8;
+  EXPECT_EQ(c.simulation.initial.StackedThetaG(rb), Eigen::VectorXd::Constant(18, 0.8));
+  c.simulation.initial.theta_g_joint = Eigen::Vector3d(1, 1, 1);
+  EXPECT_THROW(c.simulation.initial.StackedThetaG(rb), InputError);
+}
+
+TEST(Scenario, InitialThetaGMustLieInEachJointsBox) {
+  // theta_g(0) = 1 is on joint 1's upper and joint 2's lower bound: inside both.
+  EXPECT_EQ(ErrorOf(Paper({kPerJointLower, kPerJointUpper})), "");
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> edits;
+    std::string key, joint;
+  };
+  const std::vector<Case> cases = {
+      // A number outside joint 2's box: the number's key, joint 2.
+      {{kPerJointLower, kPerJointUpper, {"    theta_g: 1.0 ", "    theta_g: 0.9 "}}, "key 'simulation.initial.theta_g'",
+       "joint 2"},
+      // A list: the element's key.
+      {{kPerJointLower, kPerJointUpper, {"    theta_g: 1.0 ", "    theta_g: [0.75, 2.5] "}},
+       "key 'simulation.initial.theta_g[1]'", "joint 2"},
+      {{{"    theta_g: 1.0 ", "    theta_g: [0.4, 1.0] "}}, "key 'simulation.initial.theta_g[0]'", "joint 1"},
+      {{{"    theta_g: 1.0 ", "    theta_g: [1.0, 1.0, 1.0] "}}, "key 'simulation.initial.theta_g'", "list of 2"},
+      {{{"    theta_g: 1.0 ", "    theta_g: {a: 1} "}}, "key 'simulation.initial.theta_g'", "list of 2"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = ErrorOf(Paper(c.edits));
+    EXPECT_EQ(e.rfind("sc.yaml:", 0), 0u) << e;
+    EXPECT_NE(e.find(c.key), std::string::npos) << e;
+    EXPECT_NE(e.find(c.joint), std::string::npos) << e;
+  }
+}
+
+TEST(Scenario, AFixedEstimateNeedsThetaG0OnItsPoint) {
+  const std::pair<std::string, std::string> lo{"  g_m: 0.5\n", "  g_m: [0.5, 1.5]\n"}, hi{"  g_M: 2.5\n", "  g_M: [2.5, 1.5]\n"};
+  const std::string e = ErrorOf(Paper({lo, hi}));
+  EXPECT_NE(e.find("key 'simulation.initial.theta_g'"), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 2"), std::string::npos) << e;
+  const Scenario sc = Read(Paper({lo, hi, {"    theta_g: 1.0 ", "    theta_g: [1.0, 1.5] "}}));
+  EXPECT_EQ(sc.controller.GLower(1), sc.controller.GUpper(1));
+  EXPECT_NO_THROW(BuildScenario(sc));
+}
+
+TEST(Scenario, APerJointInitialThetaGUnderTheFrobeniusReadingIsCheckedAgainstTheBall) {
+  const std::pair<std::string, std::string> frob{"theta_g_bound: elementwise", "theta_g_bound: frobenius"};
+  // 9 (0.55^2 + 0.6^2) = 5.96 <= 2.5^2: inside; every element >= g_m = 0.5.
+  const Scenario sc = Read(Paper({frob, {"    theta_g: 1.0 ", "    theta_g: [0.55, 0.6] "}}));
+  EXPECT_NO_THROW(BuildScenario(sc));
+  // 9 (0.55^2 + 0.7^2) = 7.13 > 6.25.
+  const std::string e = ErrorOf(Paper({frob, {"    theta_g: 1.0 ", "    theta_g: [0.55, 0.7] "}}));
+  EXPECT_NE(e.find("key 'simulation.initial.theta_g'"), std::string::npos) << e;
+  EXPECT_NE(e.find("|Theta_g(0)|"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace fzlmi::sim
