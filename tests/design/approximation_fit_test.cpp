@@ -80,6 +80,57 @@ TEST(ApproximationFit, ProjectionBoundActiveAgainstThePrintedArgmin) {
   EXPECT_NEAR(r.eps_fit(0), 0.25, 1e-6);           // joint 1 is not affected
 }
 
+// Per-joint boxes (paper-notes 8): each joint's theta in its own box, closed forms with one rule.
+TEST(ApproximationFit, EachJointIsFittedInItsOwnBox) {
+  const auto arm = PaperArm();
+  const auto bases = Bases(kOneRule);
+  ApproximationFitOptions o = Options(M_PI, 0.0, 0.0, 17);
+  o.g_m_joint = Eigen::Vector2d(0.5, 1.6);  // joint 2 above (1 + 2) / 2: theta_2 = 1.6, error 1.6 - 1
+  o.g_M_joint = Eigen::Vector2d(0.6, 2.5);  // joint 1 below (0.5 + 1) / 2: theta_1 = 0.6, error 1 - 0.6
+  o.g_M = 2.5;
+  const ApproximationErrorReport r = FitApproximationError(*arm, bases, o);
+  EXPECT_NEAR(r.theta[0](0), 0.6, 1e-7);
+  EXPECT_LE(r.theta[0](0), 0.6);
+  EXPECT_NEAR(r.theta[1](0), 1.6, 1e-7);
+  EXPECT_GE(r.theta[1](0), 1.6);
+  EXPECT_NEAR(r.eps0(0), 0.4, 1e-6);
+  EXPECT_NEAR(r.eps0(1), 0.6, 1e-6);
+  EXPECT_NEAR(r.eps_unconstrained(1), 0.5, 1e-6);
+  EXPECT_NE(r.method.find("per-joint"), std::string::npos) << r.method;
+  // The shared box given per joint is the scalar fit exactly.
+  ApproximationFitOptions a = Options(M_PI, -M_PI / 2, M_PI / 2, 5), b = a;
+  b.g_m_joint = Eigen::Vector2d(0.5, 0.5);
+  b.g_M_joint = Eigen::Vector2d(2.5, 2.5);
+  const auto pb = Bases(kPaperRules);
+  const ApproximationErrorReport ra = FitApproximationError(*arm, pb, a), rb = FitApproximationError(*arm, pb, b);
+  EXPECT_EQ(ra.eps0, rb.eps0);
+  EXPECT_EQ(ra.theta[1], rb.theta[1]);
+  // Nine rules in joint 2's box [1.2, 1.8]: every element inside.
+  ApproximationFitOptions c = Options(M_PI, -M_PI / 2, M_PI / 2, 5);
+  c.g_m_joint = Eigen::Vector2d(0.5, 1.2);
+  c.g_M_joint = Eigen::Vector2d(2.5, 1.8);
+  const ApproximationErrorReport rc = FitApproximationError(*arm, pb, c);
+  EXPECT_GE(rc.theta[1].minCoeff(), 1.2);
+  EXPECT_LE(rc.theta[1].maxCoeff(), 1.8);
+  EXPECT_GE(rc.eps_fit(1), ra.eps_fit(1) - 1e-7);  // a smaller box cannot fit the grid better
+}
+
+TEST(ApproximationFit, AFixedEstimateHasItsOneThetaAndNoFit) {
+  const auto arm = PaperArm();
+  const auto bases = Bases(kOneRule);
+  ApproximationFitOptions o = Options(M_PI, 0.0, 0.0, 17);
+  o.g_m_joint = Eigen::Vector2d(0.5, 1.2);
+  o.g_M_joint = Eigen::Vector2d(2.5, 1.2);
+  const ApproximationErrorReport r = FitApproximationError(*arm, bases, o);
+  EXPECT_EQ(r.theta[1](0), 1.2);           // exactly, not by a solver
+  EXPECT_NEAR(r.eps0(1), 0.8, 1e-12);      // max(|1 - 1.2|, |2 - 1.2|)
+  EXPECT_NEAR(r.theta[0](0), 0.75, 1e-6);  // joint 1 fitted as before
+  EXPECT_NE(r.method.find("no fit"), std::string::npos) << r.method;
+  // Nine rules: every element at the point.
+  const ApproximationErrorReport n = FitApproximationError(*arm, Bases(kPaperRules), o);
+  EXPECT_EQ(n.theta[1], Eigen::VectorXd::Constant(9, 1.2));
+}
+
 TEST(ApproximationFit, NineRulesIsTheMinimaxOptimum) {
   const auto arm = PaperArm();
   const auto bases = Bases(kPaperRules);
@@ -161,6 +212,18 @@ TEST(ApproximationFit, BadOptions) {
   o.q_min = Eigen::VectorXd::Zero(3);
   o.q_max = Eigen::VectorXd::Ones(3);
   EXPECT_THROW(FitApproximationError(*arm, bases, o), InputError);
+  // Per-joint boxes: sizes, order, and the Frobenius reading's one set.
+  std::string why;
+  o = Options(M_PI, 0.0, 0.0, 9);
+  o.g_m_joint = Eigen::Vector2d(0.5, 1.0);
+  EXPECT_FALSE(o.IsValid(&why));  // g_M_joint missing
+  o.g_M_joint = Eigen::Vector2d(2.5, 0.9);
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("joint 2"), std::string::npos) << why;
+  o.g_M_joint = Eigen::Vector2d(2.5, 2.0);
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.theta_g_bound = control::ThetaGBound::kFrobenius;
+  EXPECT_FALSE(o.IsValid(&why));
 }
 
 // The config path: source fitted fills the set's eps axis with the fit and the report.

@@ -71,6 +71,42 @@ TEST(CertifyCli, GmAboveTheTrueGiiIsFlagged) {
   fs::remove_all(dir);
 }
 
+// Per-joint bounds (paper-notes 8): section 5's arm has g_11 in [0.5, 1], g_22 = 2 g_11 in
+// [1, 2]; one box per joint instead of the shared [0.5, 2.5].
+TEST(CertifyCli, PerJointBoundsReachTheSetTheBoundsAndTheCertificate) {
+  const fs::path dir = Scratch("per_joint");
+  const fs::path cfg = Variant(dir, "  g_m: 0\\.5\n  g_M: 2\\.5\n", "  g_m: [0.5, 1.0]\n  g_M: [1.0, 2.0]\n");
+  ASSERT_NE(Slurp(cfg), Slurp(kConfig));
+  const CliResult r = RunCli({"certify", cfg.string(), "--no-plots", "--out", (dir / "pj").string()});
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const std::string text = Slurp(dir / "pj" / "certificate.json");
+  const design::Certificate c = design::CertificateFromJson(text);
+  EXPECT_EQ(design::CertificateToJson(c), text);  // the per-joint inputs round-trip
+  EXPECT_EQ(c.bound_inputs.g_m, 0.5);
+  EXPECT_EQ(c.bound_inputs.g_M, 2.0);
+  EXPECT_EQ(c.bound_inputs.g_m_joint, Eigen::Vector2d(0.5, 1.0));
+  EXPECT_EQ(c.bound_inputs.g_M_joint, Eigen::Vector2d(1.0, 2.0));
+  EXPECT_EQ(c.bound_inputs.theta_g_joint_elements, (std::vector<int>{9, 9}));
+  EXPECT_NE(c.set.find("d_1 in [1, 2], d_2 in [0.5, 1]"), std::string::npos) << c.set;
+  // (2 f_M)^2 / (2 gamma1) + (9 * 0.5^2 + 9 * 1^2) / (2 gamma2).
+  EXPECT_DOUBLE_EQ(c.bounds.v_theta_max, 800.0 + 11.25 / 0.2);
+  for (const auto& reason : c.reasons) EXPECT_EQ(reason.find("Assumption 2"), std::string::npos) << reason;
+  // The shared box certifies a smaller factor of the same set's coupling (measured:
+  // s* = 0.273 shared, 0.466 per joint).
+  const CliResult s = RunCli({"certify", kConfig.string(), "--no-plots", "--out", (dir / "shared").string()});
+  ASSERT_TRUE(s.status == 0 || s.status == 1) << s.err;
+  const design::Certificate shared = design::CertificateFromJson(Slurp(dir / "shared" / "certificate.json"));
+  EXPECT_EQ(shared.bound_inputs.g_m_joint, Eigen::Vector2d(0.5, 0.5));
+  EXPECT_GT(c.scale_margin, 1.2 * shared.scale_margin);
+  EXPECT_LT(c.bounds.v_theta_max, shared.bounds.v_theta_max);
+  // A joint's box the model leaves (g_22 = 1 < g_m,2 = 1.1) is flagged for that joint.
+  const fs::path bad = Variant(dir, "  g_m: 0\\.5\n", "  g_m: [0.5, 1.1]\n");
+  const CliResult b = RunCli({"certify", bad.string(), "--route", "lyapunov", "--no-plots", "--out", (dir / "bad").string()});
+  EXPECT_EQ(b.status, 1) << b.err;
+  EXPECT_NE(Slurp(dir / "bad" / "certificate.json").find("g_22(q) = 1 < g_m,2 = 1.1"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(CertifyCli, BadInputsExitTwoAndWriteNothing) {
   const fs::path dir = Scratch("bad");
   struct Case {
@@ -88,6 +124,9 @@ TEST(CertifyCli, BadInputsExitTwoAndWriteNothing) {
       {{}, "    eps0: \\[0\\.1, 0\\.1\\]", "    eps0: [0.1]", "uncertainty_set.approximation_error.eps0"},
       {{}, "    samples: 9 ", "    samples: 0 ", "uncertainty_set.coupling.samples"},
       {{"--grid", "halton:3,10"}, "", "", "3 joints"},
+      {{}, "  g_M: 2\\.5", "  g_M: [2.5, 0.4]", "key 'controller.g_M[1]': joint 2"},
+      {{}, "  g_m: 0\\.5\n([^\n]*\n[^\n]*\n)  theta_g_bound: elementwise", "  g_m: [0.1, 0.1]\n$1  theta_g_bound: frobenius",
+       "key 'controller.g_m': a per-joint list needs theta_g_bound: elementwise"},
   };
   for (const auto& c : cases) {
     const fs::path cfg = c.pattern.empty() ? kConfig : Variant(dir, c.pattern, c.replacement);
