@@ -34,6 +34,8 @@ controller:
   gamma1: 1.0
   gamma2: 0.1
   f_M: 20.0
+  # g_m, g_M: a number (every joint) or one per joint (paper-notes 8, docs/config.md), e.g. around
+  # this arm's g_11 in [0.5, 1] and g_22 in [1, 2]: g_m: [0.5, 1.0], g_M: [1.0, 2.0]
   g_m: 0.5
   g_M: 2.5
   projection: standard         # standard (tangent) | printed (the factor ((1 + |Theta|) / M)^2 of (11)/(12))
