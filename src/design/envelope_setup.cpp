@@ -40,8 +40,8 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
   c.gains.pd = ctrl.K;
   c.gains.observer = ctrl.L;
   c.f_M = ctrl.f_M;
-  c.g_m = Eigen::VectorXd::Constant(n, ctrl.g_m);
-  c.g_M = Eigen::VectorXd::Constant(n, ctrl.g_M);
+  c.g_m = ctrl.GLowerJoints();
+  c.g_M = ctrl.GUpperJoints();
   c.normalized_basis = bases.options().normalized;
   if (ctrl.theta_g_bound != control::ThetaGBound::kElementwise)
     root["controller"]["theta_g_bound"].Fail(
