@@ -1,6 +1,7 @@
 #include "fzlmi/certify/verifier.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -131,10 +132,17 @@ class CheckObserver final : public sim::SampleObserver<2> {
         trace_(trace),
         trace_interval_(trace_interval),
         g_offsets_(g_offsets) {
-    // Each joint's range of theta_g,i, for the per-joint boxes (sized once: no allocation per sample).
-    const Eigen::Index joints = static_cast<Eigen::Index>(g_offsets_.size()) - 1;
-    sample_.theta_g_min_joint.resize(joints);
-    sample_.theta_g_max_joint.resize(joints);
+    // Each joint's range of theta_g,i, when the claims' boxes differ between joints (sized
+    // once: no allocation per sample). With one box for every joint the overall range gives
+    // the same ratio exactly (division is monotonic), so it is not computed.
+    bool per_joint = false;
+    for (Eigen::Index i = 0; i < claims.g_m_joint.size(); ++i)
+      per_joint |= claims.g_m_joint(i) != claims.g_m || claims.g_M_joint(i) != claims.g_M;
+    if (per_joint && claims.theta_g_elementwise) {
+      const Eigen::Index joints = static_cast<Eigen::Index>(g_offsets_.size()) - 1;
+      sample_.theta_g_min_joint.resize(joints);
+      sample_.theta_g_max_joint.resize(joints);
+    }
     P_ = cert.P;
     if (observer) P0_ = cert.P0;
     for (int i = 0; i < 2; ++i) {
@@ -159,10 +167,14 @@ class CheckObserver final : public sim::SampleObserver<2> {
     c.theta_g_min = tg.minCoeff();
     c.theta_g_max = tg.maxCoeff();
     for (Eigen::Index i = 0; i < c.theta_g_min_joint.size(); ++i) {
-      const auto tgi = tg.segment(g_offsets_[static_cast<std::size_t>(i)],
-                                  g_offsets_[static_cast<std::size_t>(i) + 1] - g_offsets_[static_cast<std::size_t>(i)]);
-      c.theta_g_min_joint(i) = tgi.minCoeff();
-      c.theta_g_max_joint(i) = tgi.maxCoeff();
+      const int begin = g_offsets_[static_cast<std::size_t>(i)], end = g_offsets_[static_cast<std::size_t>(i) + 1];
+      double lo = s.theta_g[begin], hi = lo;
+      for (int k = begin + 1; k < end; ++k) {
+        lo = std::min(lo, s.theta_g[k]);
+        hi = std::max(hi, s.theta_g[k]);
+      }
+      c.theta_g_min_joint(i) = lo;
+      c.theta_g_max_joint(i) = hi;
     }
 
     // f* at the controller's inputs: F of the plant at (q, qd-hat) (observer) or (q, qd).

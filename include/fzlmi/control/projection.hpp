@@ -53,7 +53,9 @@ bool ProjectNormBall(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen
 
 /// Element-wise box [lower, upper] (the element-wise reading of Theta_g; the lower side is
 /// (14)): theta_dot_ij = -gamma W_ij unless theta_ij sits on a bound and the update points
-/// out of the box, then 0. Returns the number of clipped elements.
+/// out of the box, then 0. Returns the number of clipped elements. With per-joint bounds
+/// (paper-notes 8) it applies to one joint's theta_g,i with that joint's [g_m,i, g_M,i];
+/// lower == upper (a fixed estimate) holds every element whose update is not 0.
 int ProjectBox(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& W,
                double gamma, double lower, double upper, Eigen::Ref<Eigen::VectorXd> theta_dot);
 
@@ -65,7 +67,8 @@ int ApplyLowerBound14(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eige
 /// Discrete-time restoration onto |theta| <= bound (radial scaling, the Euclidean projection).
 /// Returns how far outside the set theta was (|theta| - bound, or 0).
 double RestoreNormBall(double bound, Eigen::Ref<Eigen::VectorXd> theta);
-/// Clamps every element into [lower, upper]. Returns the largest violation (or 0).
+/// Clamps every element into [lower, upper] (one joint's theta_g,i and its box, with
+/// per-joint bounds). Returns the largest violation (or 0).
 double RestoreBox(double lower, double upper, Eigen::Ref<Eigen::VectorXd> theta);
 /// Restores {theta_ij >= lower} and {|theta| <= bound} together (the Frobenius reading):
 /// clamps below, then, if |theta| > bound, moves theta towards c = lower * 1 (inside the set)
