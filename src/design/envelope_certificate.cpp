@@ -16,6 +16,7 @@
 #include "fzlmi/linalg/lyapunov.hpp"
 #include "fzlmi/linalg/verified_pd.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
+#include "fzlmi/lmi/sdpa_io.hpp"
 
 namespace fzlmi::design {
 
@@ -508,26 +509,24 @@ struct ProblemSpec {
   double sigma = 0.0;  ///< smallest stability margin over the vertices
 };
 
-/// Powers of two that balance the nominal closed loop: T_jj = 2^round(-log2(X_jj) / 2) for
-/// A^T X + X A = -I at the box's centre vertex, so that T X T has a diagonal near one.
-Eigen::VectorXd BalancingScale(const ErrorDynamics& dyn, const std::vector<EnvelopeVertex>& vertices, double scale) {
+/// Powers of two near the size each coordinate of z takes under a unit forcing a: the
+/// observer errors x-bar_q ~ 1/l2, x-bar_qd ~ 1/l1 (the observer's response to an
+/// unmodelled acceleration), the tracking errors e_q ~ 1/kp, e_qd ~ 1/kd (the PD loop's).
+/// The solver then sees coordinates of comparable size; the pilot solve refines it.
+Eigen::VectorXd BalancingScale(const ErrorDynamics& dyn) {
   Eigen::VectorXd T = Eigen::VectorXd::Ones(dyn.size);
-  if (vertices.empty()) return T;
-  EnvelopeVertex mid = vertices.front();
-  mid.G.setZero();
-  mid.d.setZero();
-  for (const auto& v : vertices) {
-    mid.G += v.G;
-    mid.d += v.d;
+  const int n = dyn.n;
+  auto p2 = [](double x) { return std::exp2(std::round(std::log2(x))); };
+  for (int i = 0; i < n; ++i) {
+    const int e = dyn.ErrorIndex(2 * i);
+    T(e) = p2(1.0 / dyn.m.K(i, 2 * i));
+    T(e + 1) = p2(1.0 / dyn.m.K(i, 2 * i + 1));
+    if (dyn.loop == EnvelopeLoop::kObserver) {
+      T(2 * i) = p2(1.0 / dyn.m.L(2 * i + 1, i));
+      T(2 * i + 1) = p2(1.0 / dyn.m.L(2 * i, i));
+    }
   }
-  mid.G /= static_cast<double>(vertices.size());
-  mid.d /= static_cast<double>(vertices.size());
-  const Eigen::MatrixXd A = dyn.Closed(internal::InputGainError(mid, scale));
-  const linalg::LyapunovResult r = linalg::SolveLyapunov(A, Eigen::MatrixXd::Identity(dyn.size, dyn.size));
-  if (!r.ok() || !r.hurwitz) return T;
-  for (int j = 0; j < dyn.size; ++j)
-    if (r.X(j, j) > 0 && std::isfinite(r.X(j, j))) T(j) = std::exp2(std::round(-0.5 * std::log2(r.X(j, j))));
-  return T;
+  return T / T.maxCoeff();
 }
 
 /// The smallest stability margin over the vertices: min_k -max Re lambda(A_k) (<= 0: some
@@ -616,6 +615,7 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   const auto t0 = std::chrono::steady_clock::now();
   lmi::SdpProblem sdp = std::move(prob).Compile();
   const auto t1 = std::chrono::steady_clock::now();
+  if (const char* dump = std::getenv("FZLMI_ENVELOPE_DUMP")) lmi::WriteSdpaFile(sdp, std::string(dump) + "_" + std::to_string(alpha) + ".dat-s");
   const lmi::BarrierSolverResult r = solver.Solve(sdp, lmi::SolveMode::kMinimiseObjective);
   if (std::getenv("FZLMI_ENVELOPE_DEBUG"))
     std::fprintf(stderr, "alpha %g: build+compile %.3f s, solve %.3f s, %d iterations, status %s, rounds %d, active %d\n", alpha,
@@ -647,13 +647,34 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
   const double hi = std::min(o.alpha_max, 1.98 * spec.sigma), lo = std::max(o.alpha_min * spec.sigma, 1e-12);
   if (!(hi > lo)) return best;
   const double la = std::log(lo), lb = std::log(hi);
+  int grid_size = o.alpha_grid;
+  // A pilot solve sets the scaling from the ellipsoid itself: T_jj = 2^round(log2 of the
+  // ellipsoid's reach in coordinate j), so that the solver's P-hat = T P T is near the
+  // identity in every later solve (the balancing scale of the nominal loop is only a start).
+  ProblemSpec scaled = spec;
+  {
+    AlphaSolve pilot = SolveAtAlpha(scaled, std::exp(la + 0.5 * (lb - la)));
+    ++*solves;
+    for (int tries = 0; tries < 3 && !pilot.ok; ++tries) {
+      pilot = SolveAtAlpha(scaled, std::exp(la + (0.3 - 0.1 * tries) * (lb - la)));
+      ++*solves;
+    }
+    if (pilot.ok) {
+      Eigen::LLT<Eigen::MatrixXd> llt(pilot.claim.P);
+      if (llt.info() == Eigen::Success) {
+        const Eigen::MatrixXd Pi = llt.solve(Eigen::MatrixXd::Identity(pilot.claim.P.rows(), pilot.claim.P.cols()));
+        for (int j = 0; j < Pi.rows(); ++j)
+          if (Pi(j, j) > 0 && std::isfinite(Pi(j, j))) scaled.T(j) = std::exp2(std::round(0.5 * std::log2(Pi(j, j))));
+      }
+    }
+  }
+  const ProblemSpec& sp = scaled;
   auto eval = [&](double alpha) {
-    AlphaSolve s = SolveAtAlpha(spec, alpha);
+    AlphaSolve s = SolveAtAlpha(sp, alpha);
     ++*solves;
     history->emplace_back(alpha, s.ok ? s.objective : std::numeric_limits<double>::infinity());
     return s;
   };
-  int grid_size = o.alpha_grid;
   for (int k = 0; k < o.alpha_grid; ++k) {
     grid[static_cast<size_t>(k)] = std::exp(la + (lb - la) * k / (o.alpha_grid - 1));
     AlphaSolve s = eval(grid[static_cast<size_t>(k)]);
@@ -806,7 +827,7 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   spec.q0 = prem.q0;
   spec.max_iterations = o.max_iterations;
   spec.room = c.room;
-  spec.T = BalancingScale(dyn, vertices, o.scale);
+  spec.T = BalancingScale(dyn);
   int worst_vertex = -1;
   spec.sigma = StabilityMargin(dyn, vertices, o.scale, &worst_vertex);
   if (!(spec.sigma > 0)) {
