@@ -28,6 +28,31 @@ class ExactDouble {
 
 double ToDouble(const arf_t a, arf_rnd_t rnd) { return arf_get_d(a, rnd); }
 
+/// x := a ball holding [lo, hi] (lo <= hi, finite). The midpoint (lo + hi) / 2 is exact
+/// unless the ends' exponents are far apart (then rounded, its error covered by the radius);
+/// the radius is the larger distance to an end, rounded up to the 30 bits of Arb's
+/// magnitudes only when it has more (arb_set_interval_arf and arf_get_mag round up even an
+/// exact one, so [0, 2] would reach below 0).
+void SetInterval(arb_t x, const arf_t lo, const arf_t hi) {
+  const slong prec = g_precision < 128 ? 128 : g_precision;
+  arf_t m, r, t;
+  arf_init(m), arf_init(r), arf_init(t);
+  arf_add(m, lo, hi, prec, ARF_RND_NEAR);
+  arf_mul_2exp_si(m, m, -1);
+  arf_sub(r, hi, m, MAG_BITS, ARF_RND_UP);
+  arf_sub(t, m, lo, MAG_BITS, ARF_RND_UP);
+  if (arf_cmp(t, r) > 0) arf_swap(t, r);
+  mag_t mr;
+  mag_init(mr);
+  arf_get_mag_lower(mr, r);
+  arf_set_mag(t, mr);
+  if (!arf_equal(t, r)) arf_get_mag(mr, r);  // not exact in 30 bits: round up
+  arb_set_arf(x, m);
+  mag_swap(arb_radref(x), mr);
+  mag_clear(mr);
+  arf_clear(m), arf_clear(r), arf_clear(t);
+}
+
 }  // namespace
 
 long BallPrecision() { return static_cast<long>(g_precision); }
@@ -53,9 +78,7 @@ Ball Ball::FromInterval(double lo, double hi) {
     return b;
   }
   ExactDouble a(lo), c(hi);
-  // Arb: "a ball containing the interval [a, b]" (the midpoint's rounding error and the
-  // half width are added to the radius, rounded up).
-  arb_set_interval_arf(b.x_, a.get(), c.get(), g_precision < 64 ? 64 : g_precision);
+  SetInterval(b.x_, a.get(), c.get());
   return b;
 }
 
@@ -134,6 +157,8 @@ bool Ball::Contains(double x) const {
   ExactDouble v(x);
   return arb_contains_arf(x_, v.get()) != 0;
 }
+
+bool Ball::Contains(const Ball& y) const { return arb_contains(x_, y.x_) != 0; }
 
 bool Ball::IsFinite() const { return arb_is_finite(x_) != 0; }
 bool Ball::ContainsZero() const { return arb_contains_zero(x_) != 0; }
@@ -237,7 +262,7 @@ Ball MulPositive(const Ball& x, const Ball& y) {
   arf_mul(xl, xl, yl, prec, ARF_RND_FLOOR);
   arf_mul(xh, xh, yh, prec, ARF_RND_CEIL);
   Ball r;
-  arb_set_interval_arf(r.get(), xl, xh, prec);
+  SetInterval(r.get(), xl, xh);
   arf_clear(xl), arf_clear(yl), arf_clear(xh), arf_clear(yh);
   return r;
 }

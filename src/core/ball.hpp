@@ -44,7 +44,9 @@ class Ball {
   explicit Ball(double x);
   /// A ball containing every real of [lo, hi] (lo <= hi, both finite); the point lo when
   /// lo == hi. The radius is rounded up to Arb's 30-bit magnitudes, so the ball may reach a
-  /// little beyond [lo, hi] (relatively 2^-30 of the half width), never less than [lo, hi].
+  /// little beyond [lo, hi] (relatively 2^-30 of the half width; not at all when the half
+  /// width has at most 30 bits, as for [0, 2]), never less than [lo, hi]. Not finite for
+  /// lo > hi, NaN or infinite ends.
   static Ball FromInterval(double lo, double hi);
 
   Ball(const Ball& other);
@@ -82,6 +84,8 @@ class Ball {
   /// An upper bound of the radius as a double.
   double Radius() const;
   bool Contains(double x) const;
+  /// Every point of y is in this ball (arb_contains).
+  bool Contains(const Ball& y) const;
   /// True when midpoint and radius are finite (arb_is_finite).
   bool IsFinite() const;
   bool ContainsZero() const;
