@@ -268,6 +268,13 @@ struct Node {
 
 using Grad = fzlmi::internal::BallGradient<kDims>;
 
+// The dimensions the mean value form is centred in: those whose ball form has a large excess
+// (the angles: a_i sin(w_i q_i), sin(q1 - q2), sin q_i, cos q_i pull against each other; the
+// masses and lengths: they appear in numerators and denominators). The velocities and the
+// linear coefficients appear so that the ball form is already nearly exact in them, and
+// their partials' balls would only add width. Measured: docs/performance.md.
+constexpr unsigned kCentred = (1u << kQ1) | (1u << kQ2) | (1u << kM1) | (1u << kM2p) | (1u << kL1) | (1u << kL2);
+
 /// The box's name for messages (every dimension that is not a point).
 std::string Describe(const Box& b) {
   std::string s;
@@ -595,42 +602,43 @@ class DriftSearcher {
         any = true;
       }
     });
-    MeanValueBound(*b, t.drift, mean_value);
+    MeanValueBound(*b, t.drift, kCentred, mean_value);
     return any;
   }
 
   /// The mean value form over the face `b` of the box the partials `drift` were enclosed over
-  /// (Hansen and Walster, sec. 6.1): each F_i + d_i lies in its value at the face's midpoint c
-  /// plus sum_j (its partials) (b_j - c_j): the remainder shrinks with the square of the width, where the
-  /// plain ball form's excess shrinks with the width. Two evaluations at a point.
-  void MeanValueBound(const Box& b, const Grad drift[2], Bound* out) const {
+  /// (Hansen and Walster, sec. 6.1), centred in the dimensions of `centred` (a mask): each
+  /// F_i + d_i lies in its ball over b with those dimensions at b's midpoint c, plus
+  /// sum_{j centred} (its partial along j) (b_j - c_j); the centred dimensions' excess then
+  /// shrinks with the square of their widths, where the plain ball form's shrinks with the
+  /// width. The norm by the same form of |F + d|^2 itself, whose gradient
+  /// 2 sum_i (F_i + d_i) grad(F_i + d_i) nearly vanishes near an interior maximum (the
+  /// components' forms combined would keep a first-order excess there). One evaluation.
+  void MeanValueBound(const Box& b, const Grad drift[2], unsigned centred, Bound* out) const {
+    Box cb = b;
     double c[kDims];
-    for (int d = 0; d < kDims; ++d) c[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
-    TwoLinkParams<Ball> p = base_;
-    p.m1 = Ball(c[kM1]), p.m2 = Ball(c[kM2p]), p.l1 = Ball(c[kL1]), p.l2 = Ball(c[kL2]);
-    for (int i = 0; i < 2; ++i) {
-      p.viscous[i] = Ball(c[kB1 + i]), p.amplitude[i] = Ball(c[kA1 + i]);
-      p.frequency[i] = Ball(c[kW1 + i]), p.coulomb[i] = Ball(c[kF1 + i]);
+    for (int d = 0; d < kDims; ++d) {
+      c[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
+      if (centred >> d & 1u) cb.lo[d] = cb.hi[d] = c[d];
     }
-    const Ball q[2] = {Ball(c[kQ1]), Ball(c[kQ2])}, qd[2] = {Ball(c[kQd1]), Ball(c[kQd2])};
-    // The sign at the midpoint is not the sign over the box where qd crosses 0; there the
-    // partial is unbounded anyway and the mean value form gives nothing.
-    const Ball sign[2] = {SignOfInterval(c[kQd1], c[kQd1]), SignOfInterval(c[kQd2], c[kQd2])};
+    const TwoLinkParams<Ball> p = BallParamsOf(cb);
+    const Ball q[2] = {B(cb.lo[kQ1], cb.hi[kQ1]), B(cb.lo[kQ2], cb.hi[kQ2])};
+    const Ball qd[2] = {B(cb.lo[kQd1], cb.hi[kQd1]), B(cb.lo[kQd2], cb.hi[kQd2])};
+    // A centred velocity crossing 0 has unbounded partials (the jump of sign): the form
+    // then gives nothing, whatever the sign at the midpoint.
+    const Ball sign[2] = {SignOfInterval(cb.lo[kQd1], cb.hi[kQd1]), SignOfInterval(cb.lo[kQd2], cb.hi[kQd2])};
     TwoLinkTerms<Ball> t;
     EvaluateTerms(p, q, qd, &t, sign);
-    out->failure = Failure::kNone;
+    const unsigned used = (drift[0].mask | drift[1].mask) & centred;
     for (int i = 0; i < 2; ++i) {
       Ball f = t.drift[i];
-      fzlmi::internal::ForEachBit(drift[i].mask, [&](int d) {
+      fzlmi::internal::ForEachBit(used, [&](int d) {
         if (b.hi[d] > b.lo[d]) f += drift[i].d[d] * B(b.lo[d] - c[d], b.hi[d] - c[d]);
       });
-      out->comp[i] = f.IsFinite() ? f.MaxAbs() : INFINITY;
+      out->comp[i] = std::min(out->comp[i], f.IsFinite() ? f.MaxAbs() : INFINITY);
     }
-    // The norm by the mean value form of |F + d|^2 itself, whose gradient
-    // 2 sum_i (F_i + d_i) grad(F_i + d_i) nearly vanishes near an interior maximum: the
-    // components' forms combined would keep a first-order excess there.
     Ball g = Sqr(t.drift[0]) + Sqr(t.drift[1]);
-    fzlmi::internal::ForEachBit(drift[0].mask | drift[1].mask, [&](int d) {
+    fzlmi::internal::ForEachBit(used, [&](int d) {
       if (!(b.hi[d] > b.lo[d])) return;
       const Ball h = 2.0 * (drift[0].v * drift[0].d[d] + drift[1].v * drift[1].d[d]);
       g += h * B(b.lo[d] - c[d], b.hi[d] - c[d]);
@@ -638,7 +646,7 @@ class DriftSearcher {
     double upper = g.IsFinite() ? Sqrt(g).Upper() : INFINITY;
     if (std::isfinite(out->comp[0]) && std::isfinite(out->comp[1]))
       upper = std::min(upper, Sqrt(Sqr(Ball(out->comp[0])) + Sqr(Ball(out->comp[1]))).Upper());
-    out->upper = upper;
+    out->upper = std::min(out->upper, upper);
   }
 
   /// The NumericalError of a box whose evaluation failed and cannot be resolved by splitting.
