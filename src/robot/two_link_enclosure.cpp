@@ -339,6 +339,7 @@ class DriftSearcher {
       initial_width_[d] = r.hi[d] - r.lo[d];
     }
     base_ = BallParams(params);
+    base_.drift_only = true;
     base_.m2 = B(r.lo[kM2p], r.hi[kM2p]);  // m2 + payload as one interval
     base_.payload = Ball(0.0);
   }
@@ -555,6 +556,7 @@ class DriftSearcher {
       return slot[d] >= 0 ? G::Variable(x, slot[d]) : G(x);
     };
     TwoLinkParams<G> p;
+    p.drift_only = true;
     p.variant = params_.variant;
     p.uncertainty = params_.uncertainty;
     p.gravity = params_.gravity;
@@ -663,6 +665,7 @@ class DriftSearcher {
   /// |F + d| at a point in double (the parameter search's objective; not rigorous).
   double PointNorm(const double x[kDims]) const {
     TwoLinkParams<double> p;
+    p.drift_only = true;
     p.variant = params_.variant;
     p.uncertainty = params_.uncertainty;
     p.gravity = params_.gravity;

@@ -56,6 +56,9 @@ struct TwoLinkParams {
   UncertaintySelection uncertainty = UncertaintySelection::kNone;
   double gravity = 9.81;
   double sign_smoothing = 0.0;  ///< 0: sign() with sign(0) = 0; s > 0: tanh(qd / s)
+  /// Leave M, G, c and g unset (they are outputs only: F + d takes its own form and det,
+  /// D are still computed), for callers that need F + d alone at many boxes.
+  bool drift_only = false;
   S m1{1.0}, m2{1.0}, l1{1.0}, l2{1.0};
   S payload{0.0};  ///< point mass at the tip of link 2 (adds to m2)
   S viscous[2] = {S(1.0), S(1.2)};
@@ -91,10 +94,12 @@ void EvaluateInertia(const TwoLinkParams<S>& p, const S q[2], TwoLinkTerms<S>* t
   const S l1l1 = Sqr(p.l1), l2l2 = Sqr(p.l2);
   x.l1l2 = p.l1 * p.l2;
   x.m12 = p.m1 + x.m2p;
-  t->M[0][0] = x.m12 * l1l1;
-  t->M[0][1] = x.m2p * x.l1l2 * x.cd;
-  t->M[1][0] = t->M[0][1];
-  t->M[1][1] = x.m2p * l2l2;
+  if (!p.drift_only) {
+    t->M[0][0] = x.m12 * l1l1;
+    t->M[0][1] = x.m2p * x.l1l2 * x.cd;
+    t->M[1][0] = t->M[0][1];
+    t->M[1][1] = x.m2p * l2l2;
+  }
   t->D = p.m1 + NonnegativePart(x.m2p * Sqr(x.sd));  // m2' sin^2 >= 0: D >= m1
   // Every factor is positive: their product from the ends (a ball product of wide positive
   // balls may reach 0 though the determinant does not).
@@ -104,6 +109,7 @@ void EvaluateInertia(const TwoLinkParams<S>& p, const S q[2], TwoLinkTerms<S>* t
   x.dg00 = 1.0 / l1l1;
   x.dg01 = -x.cd / x.l1l2;
   x.dg11 = x.m12 / (x.m2p * l2l2);
+  if (p.drift_only) return;
   t->G[0][0] = x.dg00 * x.inv_d;
   t->G[0][1] = x.dg01 * x.inv_d;
   t->G[1][0] = t->G[0][1];
@@ -126,15 +132,17 @@ void EvaluateTerms(const TwoLinkParams<S>& p, const S q[2], const S qd[2], TwoLi
   InertiaParts<S> x;
   EvaluateInertia(p, q, t, &x);
   const S& m2p = x.m2p;
-  // m2' l1 l2 sin(q1 - q2) = -m2' l1 l2 sin(q2 - q1).
-  const S k = m2p * x.l1l2 * x.sd;
-  t->c[0] = k * Sqr(qd[1]);
-  t->c[1] = (p.variant == TwoLinkVariant::kPaper ? k : -k) * Sqr(qd[0]);
+  // c with k = m2' l1 l2 sin(q1 - q2) = -m2' l1 l2 sin(q2 - q1).
   S s1, c1, s2, c2;
   SinCos(q[0], &s1, &c1);
   SinCos(q[1], &s2, &c2);
-  t->g[0] = (-p.gravity) * (x.m12 * p.l1) * s1;
-  t->g[1] = (-p.gravity) * (m2p * p.l2) * s2;
+  if (!p.drift_only) {
+    const S k = m2p * x.l1l2 * x.sd;
+    t->c[0] = k * Sqr(qd[1]);
+    t->c[1] = (p.variant == TwoLinkVariant::kPaper ? k : -k) * Sqr(qd[0]);
+    t->g[0] = (-p.gravity) * (x.m12 * p.l1) * s1;
+    t->g[1] = (-p.gravity) * (m2p * p.l2) * s2;
+  }
   for (int i = 0; i < 2; ++i) {
     t->tau_c[i] = HasTauC(p.uncertainty) ? p.viscous[i] * qd[i] + p.amplitude[i] * Sin(p.frequency[i] * q[i]) : S(0.0);
     if (!HasTauD(p.uncertainty)) {
