@@ -379,7 +379,7 @@ class DriftSearcher {
           ++boxes_;
           node.bound.upper = std::min(node.bound.upper, b.upper);
           for (int i = 0; i < 2; ++i) node.bound.comp[i] = std::min(node.bound.comp[i], b.comp[i]);
-          node.age = 0;
+          // (the split scores stay: the collapsed dimensions drop out of them)
         }
         const bool tighter = mv.upper < node.bound.upper;
         node.bound.upper = std::min(node.bound.upper, mv.upper);
@@ -551,8 +551,12 @@ class DriftSearcher {
   template <int K>
   void GradientTerms(const Box& b, const int slot[kDims], TwoLinkTerms<fzlmi::internal::BallGradient<K>>* t) const {
     using G = fzlmi::internal::BallGradient<K>;
+    const TwoLinkParams<Ball> balls = BallParamsOf(b);  // the root's balls where not split
+    const Ball* of[kDims] = {nullptr, nullptr, nullptr, nullptr, &balls.m1, &balls.m2, &balls.l1, &balls.l2,
+                             &balls.viscous[0], &balls.viscous[1], &balls.amplitude[0], &balls.amplitude[1],
+                             &balls.frequency[0], &balls.frequency[1], &balls.coulomb[0], &balls.coulomb[1]};
     auto var = [&](int d) {
-      const Ball x = B(b.lo[d], b.hi[d]);
+      const Ball x = of[d] ? *of[d] : B(b.lo[d], b.hi[d]);
       return slot[d] >= 0 ? G::Variable(x, slot[d]) : G(x);
     };
     TwoLinkParams<G> p;
