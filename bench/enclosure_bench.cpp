@@ -63,9 +63,12 @@ void BM_EncloseDriftNorm(benchmark::State& state) {
 }
 BENCHMARK(BM_EncloseDriftNorm)->Unit(benchmark::kMillisecond);
 
-/// The strategies: arg 0 split rule (0 best bound, 1 widest relative, 2 scored), arg 1
-/// parameter splits (0 none, 1 inertial, 2 all), arg 2 ascent for the lower bound (0, 1),
-/// arg 3 rescore_every (kScored), arg 4 the monotonicity test (0, 1).
+/// The strategies, one at a time around the library's defaults (internal::DriftSearch):
+/// arg 0 the factor, arg 1 its value:
+///   0 split rule (0 best bound, 1 widest relative, 2 scored), 1 parameter splits (0 none,
+///   1 inertial, 2 all), 2 corner ascent for the lower bound (0, 1), 3 monotonicity test and
+///   mean value form (0, 1), 4 gradient_depth, 5 rescore_every, 6 the form centred in the
+///   angles at every box (0, 1).
 /// Budget 200,000 boxes: runs that do not converge within it say so (converged = 0).
 void BM_DriftStrategy(benchmark::State& state) {
   const auto p = Envelope();
@@ -73,11 +76,16 @@ void BM_DriftStrategy(benchmark::State& state) {
   EnclosureOptions o;
   o.relative_gap = 0.02;
   ri::DriftSearch search;
-  search.split = static_cast<ri::SplitRule>(state.range(0));
-  search.rescore_every = static_cast<int>(state.range(3));
-  search.monotonicity = state.range(4) != 0;
-  search.parameter_splits = static_cast<ri::ParameterSplits>(state.range(1));
-  search.parameter_ascent = state.range(2) != 0;
+  const int v = static_cast<int>(state.range(1));
+  switch (state.range(0)) {
+    case 0: search.split = static_cast<ri::SplitRule>(v); break;
+    case 1: search.parameter_splits = static_cast<ri::ParameterSplits>(v); break;
+    case 2: search.parameter_ascent = v != 0; break;
+    case 3: search.monotonicity = v != 0; break;
+    case 4: search.gradient_depth = v; break;
+    case 5: search.rescore_every = v; break;
+    case 6: search.centered_q = v != 0; break;
+  }
   fzlmi::robot::DriftBound r;
   for (auto _ : state) {
     r = ri::EncloseDriftNormWith(p, s, o, search);
@@ -89,9 +97,13 @@ void BM_DriftStrategy(benchmark::State& state) {
   state.counters["converged"] = r.converged;
 }
 BENCHMARK(BM_DriftStrategy)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1}, {4}, {0, 1}})
-    ->Args({2, 2, 1, 2, 1})
-    ->Args({2, 2, 1, 8, 1})
+    ->Args({0, 0})->Args({0, 1})->Args({0, 2})
+    ->Args({1, 0})->Args({1, 1})->Args({1, 2})
+    ->Args({2, 0})->Args({2, 1})
+    ->Args({3, 0})->Args({3, 1})
+    ->Args({4, 0})->Args({4, 8})->Args({4, 16})->Args({4, 20})->Args({4, 24})->Args({4, 32})
+    ->Args({5, 2})->Args({5, 4})->Args({5, 8})
+    ->Args({6, 0})->Args({6, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -264,6 +264,7 @@ struct Node {
   float score[kDims] = {};
   int age = 0;  // 0: not measured yet
   bool monotonicity_tested = false;
+  int depth = 0;  // splits from the root
 };
 
 using Grad = fzlmi::internal::BallGradient<kDims>;
@@ -365,7 +366,8 @@ class DriftSearcher {
       }
       Node node = Pop();
       if (node.bound.failure == Failure::kNone) PointBound(node.box, &out);
-      if (search_.monotonicity && !node.monotonicity_tested && node.bound.failure == Failure::kNone) {
+      if (search_.monotonicity && !node.monotonicity_tested && node.bound.failure == Failure::kNone &&
+          node.depth >= search_.gradient_depth) {
         node.monotonicity_tested = true;
         Bound mv;
         mv.upper = mv.comp[0] = mv.comp[1] = INFINITY;
@@ -758,7 +760,7 @@ class DriftSearcher {
       }
       if (best < 0) return false;
       Halves(n.box, best, &kids[0].box, &kids[1].box);
-      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box), kids[k].age = 0;
+      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box), kids[k].age = 0, kids[k].depth = n.depth + 1;
       boxes_ += 2;
       return true;
     }
@@ -796,6 +798,7 @@ class DriftSearcher {
         std::copy(score, score + kDims, kids[k].score);
         kids[k].age = age + 1;
         kids[k].monotonicity_tested = false;
+        kids[k].depth = n.depth + 1;
       }
       boxes_ += 2;
       return true;
@@ -815,6 +818,7 @@ class DriftSearcher {
         best_score = score, best_sum = sum;
         kids[0] = c[0];
         kids[1] = c[1];
+        kids[0].depth = kids[1].depth = n.depth + 1;
       }
     }
     return any;

@@ -71,6 +71,12 @@ struct DriftSearch {
   /// partial derivatives, core/ball_gradient.hpp): dimensions along which |F + d| is monotone
   /// over the box collapse to the face that holds the supremum.
   bool monotonicity = true;
+  /// Boxes fewer bisections from the root than this skip the test and its mean value form:
+  /// over wide boxes the partials' balls are too wide to conclude anything, and the
+  /// evaluation with partials costs several plain ones. 20 (about 2.5 bisections of each of
+  /// the 8 dimensions that split) is the best of 0, 4, ..., 40 on the section-5 envelope
+  /// (docs/performance.md); 0 tests every box.
+  int gradient_depth = 20;
   /// Every box's bound also by the form centred in the angles (one more evaluation, and one
   /// with the two angles' partials), the smaller kept.
   bool centered_q = false;
