@@ -80,15 +80,17 @@ struct EnclosureOptions {
 std::vector<InputMatrixCell> CellEnclosures(const TwoLinkParameterBox& params, const Interval q_box[2],
                                             const EnclosureOptions& options);
 
-/// Hull of the cells' G.
+/// Hull of the cells' G (InputError for no cells).
 void HullOfCells(const std::vector<InputMatrixCell>& cells, Interval G[2][2]);
 
 /// A rigorous upper bound on sup |F + d| (Euclidean norm) over a state box and the
-/// parameter box, by branch and bound.
+/// parameter box, by branch and bound. Throws InputError for an invalid box or options, and
+/// NumericalError naming the box when a box whose determinant ball holds 0 (or whose drift
+/// is not finite) cannot be resolved by splitting within options.max_boxes.
 struct DriftBound {
   double upper = 0.0;          ///< sup |F + d| <= upper, rigorously
-  double lower = 0.0;          ///< |F + d| at `witness` (a point value, rounded down): sup >= lower
-  Eigen::Vector4d witness;     ///< (q1, qd1, q2, qd2) of the best point found
+  double lower = 0.0;          ///< |F + d| at `witness` and a point of the parameter box (rounded down): sup >= lower
+  Eigen::Vector4d witness = Eigen::Vector4d::Zero();  ///< (q1, qd1, q2, qd2) of the best point found
   double component_upper[2] = {0.0, 0.0};  ///< sup |F_i + d_i| <= component_upper[i]
   int boxes = 0;               ///< boxes evaluated
   bool converged = false;      ///< the relative gap was reached within the budget
