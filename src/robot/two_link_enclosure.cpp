@@ -359,15 +359,17 @@ class DriftSearcher {
         break;
       }
       if (heap_.empty()) break;
-      if (boxes_ >= options_.max_boxes) {
+      {
+        // The budget is never exceeded: stop before a step that could evaluate past it.
         const Node& top = pool_[heap_.front().second];
-        if (top.bound.failure != Failure::kNone) Fail(top, "not resolved by splitting within max_boxes");
-        break;
+        if (boxes_ + StepCost(top) > options_.max_boxes) {
+          if (top.bound.failure != Failure::kNone) Fail(top, "not resolved by splitting within max_boxes");
+          break;
+        }
       }
       Node node = Pop();
       if (node.bound.failure == Failure::kNone) PointBound(node.box, &out);
-      if (search_.monotonicity && !node.monotonicity_tested && node.bound.failure == Failure::kNone &&
-          node.depth >= search_.gradient_depth) {
+      if (GradientDue(node)) {
         node.monotonicity_tested = true;
         Bound mv;
         mv.upper = mv.comp[0] = mv.comp[1] = INFINITY;
@@ -655,6 +657,22 @@ class DriftSearcher {
     if (std::isfinite(out->comp[0]) && std::isfinite(out->comp[1]))
       upper = std::min(upper, Sqrt(Sqr(Ball(out->comp[0])) + Sqr(Ball(out->comp[1]))).Upper());
     out->upper = std::min(out->upper, upper);
+  }
+
+  bool GradientDue(const Node& n) const {
+    return search_.monotonicity && !n.monotonicity_tested && n.bound.failure == Failure::kNone &&
+           n.depth >= search_.gradient_depth;
+  }
+
+  /// The most evaluations the next step on n may make (the monotonicity test and its
+  /// re-evaluation, or a split with its trials or scores).
+  int StepCost(const Node& n) const {
+    if (GradientDue(n)) return 2;
+    if (search_.split == SplitRule::kWidestRelative || n.bound.failure != Failure::kNone) return 2;
+    int wide = 0;
+    for (int d = 0; d < kDims; ++d) wide += splittable_[d] && n.box.hi[d] > n.box.lo[d];
+    if (search_.split == SplitRule::kBestBound) return 2 * wide;
+    return 2 + (n.age == 0 || n.age >= search_.rescore_every ? wide : 0);
   }
 
   /// The NumericalError of a box whose evaluation failed and cannot be resolved by splitting.

@@ -300,7 +300,7 @@ TEST(EncloseDriftNorm, BoundsSampledDriftAndReachesTheGap) {
   EXPECT_TRUE(r.converged);
   EXPECT_LE(r.upper - r.lower, 0.02 * r.upper);
   EXPECT_GT(r.lower, 0.0);
-  EXPECT_LE(r.boxes, o.max_boxes + 64);
+  EXPECT_LE(r.boxes, o.max_boxes);
   ExpectWitnessInside(s, r);
   std::mt19937_64 rng(3);
   const double sampled = ExpectBoundHoldsSamples(params, s, r, 3000, rng);
@@ -326,8 +326,8 @@ TEST(EncloseDriftNorm, GapShrinksAndUpperBoundDecreasesWithTheBudget) {
     o.max_boxes = budget;
     const DriftBound r = EncloseDriftNorm(params, s, o);
     EXPECT_FALSE(r.converged);
-    EXPECT_GE(r.boxes, budget);
-    EXPECT_LE(r.boxes, budget + 64);  // a split's evaluations finish past the budget
+    EXPECT_LE(r.boxes, budget);       // a budget, never exceeded
+    EXPECT_GE(r.boxes, budget - 20);  // (the search stops before a step that could pass it)
     EXPECT_LE(r.upper, last_upper) << budget;
     EXPECT_GE(r.lower, last_lower) << budget;
     gap = (r.upper - r.lower) / r.upper;
