@@ -161,7 +161,8 @@ TEST(Ball, CopyAndMoveKeepTheValue) {
   Ball d;
   d = c;
   EXPECT_EQ(d.Upper(), hi);
-  d = d;  // self-assignment
+  const Ball& alias = d;
+  d = alias;  // self-assignment
   EXPECT_EQ(d.Upper(), hi);
   Ball e;
   e = std::move(d);
