@@ -264,9 +264,17 @@ struct Node {
   float score[kDims] = {};
   int age = 0;  // 0: not measured yet
   bool monotonicity_tested = false;
+  int depth = 0;  // splits from the root
 };
 
 using Grad = fzlmi::internal::BallGradient<kDims>;
+
+// The dimensions the mean value form is centred in: those whose ball form has a large excess
+// (the angles: a_i sin(w_i q_i), sin(q1 - q2), sin q_i, cos q_i pull against each other; the
+// masses and lengths: they appear in numerators and denominators). The velocities and the
+// linear coefficients appear so that the ball form is already nearly exact in them, and
+// their partials' balls would only add width. Measured: docs/performance.md.
+constexpr unsigned kCentred = (1u << kQ1) | (1u << kQ2) | (1u << kM1) | (1u << kM2p) | (1u << kL1) | (1u << kL2);
 
 /// The box's name for messages (every dimension that is not a point).
 std::string Describe(const Box& b) {
@@ -332,6 +340,7 @@ class DriftSearcher {
       initial_width_[d] = r.hi[d] - r.lo[d];
     }
     base_ = BallParams(params);
+    base_.drift_only = true;
     base_.m2 = B(r.lo[kM2p], r.hi[kM2p]);  // m2 + payload as one interval
     base_.payload = Ball(0.0);
   }
@@ -350,14 +359,17 @@ class DriftSearcher {
         break;
       }
       if (heap_.empty()) break;
-      if (boxes_ >= options_.max_boxes) {
+      {
+        // The budget is never exceeded: stop before a step that could evaluate past it.
         const Node& top = pool_[heap_.front().second];
-        if (top.bound.failure != Failure::kNone) Fail(top, "not resolved by splitting within max_boxes");
-        break;
+        if (boxes_ + StepCost(top) > options_.max_boxes) {
+          if (top.bound.failure != Failure::kNone) Fail(top, "not resolved by splitting within max_boxes");
+          break;
+        }
       }
       Node node = Pop();
       if (node.bound.failure == Failure::kNone) PointBound(node.box, &out);
-      if (search_.monotonicity && !node.monotonicity_tested && node.bound.failure == Failure::kNone) {
+      if (GradientDue(node)) {
         node.monotonicity_tested = true;
         Bound mv;
         mv.upper = mv.comp[0] = mv.comp[1] = INFINITY;
@@ -371,7 +383,7 @@ class DriftSearcher {
           ++boxes_;
           node.bound.upper = std::min(node.bound.upper, b.upper);
           for (int i = 0; i < 2; ++i) node.bound.comp[i] = std::min(node.bound.comp[i], b.comp[i]);
-          node.age = 0;
+          // (the split scores stay: the collapsed dimensions drop out of them)
         }
         const bool tighter = mv.upper < node.bound.upper;
         node.bound.upper = std::min(node.bound.upper, mv.upper);
@@ -543,11 +555,16 @@ class DriftSearcher {
   template <int K>
   void GradientTerms(const Box& b, const int slot[kDims], TwoLinkTerms<fzlmi::internal::BallGradient<K>>* t) const {
     using G = fzlmi::internal::BallGradient<K>;
+    const TwoLinkParams<Ball> balls = BallParamsOf(b);  // the root's balls where not split
+    const Ball* of[kDims] = {nullptr, nullptr, nullptr, nullptr, &balls.m1, &balls.m2, &balls.l1, &balls.l2,
+                             &balls.viscous[0], &balls.viscous[1], &balls.amplitude[0], &balls.amplitude[1],
+                             &balls.frequency[0], &balls.frequency[1], &balls.coulomb[0], &balls.coulomb[1]};
     auto var = [&](int d) {
-      const Ball x = B(b.lo[d], b.hi[d]);
+      const Ball x = of[d] ? *of[d] : B(b.lo[d], b.hi[d]);
       return slot[d] >= 0 ? G::Variable(x, slot[d]) : G(x);
     };
     TwoLinkParams<G> p;
+    p.drift_only = true;
     p.variant = params_.variant;
     p.uncertainty = params_.uncertainty;
     p.gravity = params_.gravity;
@@ -595,42 +612,43 @@ class DriftSearcher {
         any = true;
       }
     });
-    MeanValueBound(*b, t.drift, mean_value);
+    MeanValueBound(*b, t.drift, kCentred, mean_value);
     return any;
   }
 
   /// The mean value form over the face `b` of the box the partials `drift` were enclosed over
-  /// (Hansen and Walster, sec. 6.1): each F_i + d_i lies in its value at the face's midpoint c
-  /// plus sum_j (its partials) (b_j - c_j): the remainder shrinks with the square of the width, where the
-  /// plain ball form's excess shrinks with the width. Two evaluations at a point.
-  void MeanValueBound(const Box& b, const Grad drift[2], Bound* out) const {
+  /// (Hansen and Walster, sec. 6.1), centred in the dimensions of `centred` (a mask): each
+  /// F_i + d_i lies in its ball over b with those dimensions at b's midpoint c, plus
+  /// sum_{j centred} (its partial along j) (b_j - c_j); the centred dimensions' excess then
+  /// shrinks with the square of their widths, where the plain ball form's shrinks with the
+  /// width. The norm by the same form of |F + d|^2 itself, whose gradient
+  /// 2 sum_i (F_i + d_i) grad(F_i + d_i) nearly vanishes near an interior maximum (the
+  /// components' forms combined would keep a first-order excess there). One evaluation.
+  void MeanValueBound(const Box& b, const Grad drift[2], unsigned centred, Bound* out) const {
+    Box cb = b;
     double c[kDims];
-    for (int d = 0; d < kDims; ++d) c[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
-    TwoLinkParams<Ball> p = base_;
-    p.m1 = Ball(c[kM1]), p.m2 = Ball(c[kM2p]), p.l1 = Ball(c[kL1]), p.l2 = Ball(c[kL2]);
-    for (int i = 0; i < 2; ++i) {
-      p.viscous[i] = Ball(c[kB1 + i]), p.amplitude[i] = Ball(c[kA1 + i]);
-      p.frequency[i] = Ball(c[kW1 + i]), p.coulomb[i] = Ball(c[kF1 + i]);
+    for (int d = 0; d < kDims; ++d) {
+      c[d] = std::clamp(0.5 * (b.lo[d] + b.hi[d]), b.lo[d], b.hi[d]);
+      if (centred >> d & 1u) cb.lo[d] = cb.hi[d] = c[d];
     }
-    const Ball q[2] = {Ball(c[kQ1]), Ball(c[kQ2])}, qd[2] = {Ball(c[kQd1]), Ball(c[kQd2])};
-    // The sign at the midpoint is not the sign over the box where qd crosses 0; there the
-    // partial is unbounded anyway and the mean value form gives nothing.
-    const Ball sign[2] = {SignOfInterval(c[kQd1], c[kQd1]), SignOfInterval(c[kQd2], c[kQd2])};
+    const TwoLinkParams<Ball> p = BallParamsOf(cb);
+    const Ball q[2] = {B(cb.lo[kQ1], cb.hi[kQ1]), B(cb.lo[kQ2], cb.hi[kQ2])};
+    const Ball qd[2] = {B(cb.lo[kQd1], cb.hi[kQd1]), B(cb.lo[kQd2], cb.hi[kQd2])};
+    // A centred velocity crossing 0 has unbounded partials (the jump of sign): the form
+    // then gives nothing, whatever the sign at the midpoint.
+    const Ball sign[2] = {SignOfInterval(cb.lo[kQd1], cb.hi[kQd1]), SignOfInterval(cb.lo[kQd2], cb.hi[kQd2])};
     TwoLinkTerms<Ball> t;
     EvaluateTerms(p, q, qd, &t, sign);
-    out->failure = Failure::kNone;
+    const unsigned used = (drift[0].mask | drift[1].mask) & centred;
     for (int i = 0; i < 2; ++i) {
       Ball f = t.drift[i];
-      fzlmi::internal::ForEachBit(drift[i].mask, [&](int d) {
+      fzlmi::internal::ForEachBit(used, [&](int d) {
         if (b.hi[d] > b.lo[d]) f += drift[i].d[d] * B(b.lo[d] - c[d], b.hi[d] - c[d]);
       });
-      out->comp[i] = f.IsFinite() ? f.MaxAbs() : INFINITY;
+      out->comp[i] = std::min(out->comp[i], f.IsFinite() ? f.MaxAbs() : INFINITY);
     }
-    // The norm by the mean value form of |F + d|^2 itself, whose gradient
-    // 2 sum_i (F_i + d_i) grad(F_i + d_i) nearly vanishes near an interior maximum: the
-    // components' forms combined would keep a first-order excess there.
     Ball g = Sqr(t.drift[0]) + Sqr(t.drift[1]);
-    fzlmi::internal::ForEachBit(drift[0].mask | drift[1].mask, [&](int d) {
+    fzlmi::internal::ForEachBit(used, [&](int d) {
       if (!(b.hi[d] > b.lo[d])) return;
       const Ball h = 2.0 * (drift[0].v * drift[0].d[d] + drift[1].v * drift[1].d[d]);
       g += h * B(b.lo[d] - c[d], b.hi[d] - c[d]);
@@ -638,7 +656,23 @@ class DriftSearcher {
     double upper = g.IsFinite() ? Sqrt(g).Upper() : INFINITY;
     if (std::isfinite(out->comp[0]) && std::isfinite(out->comp[1]))
       upper = std::min(upper, Sqrt(Sqr(Ball(out->comp[0])) + Sqr(Ball(out->comp[1]))).Upper());
-    out->upper = upper;
+    out->upper = std::min(out->upper, upper);
+  }
+
+  bool GradientDue(const Node& n) const {
+    return search_.monotonicity && !n.monotonicity_tested && n.bound.failure == Failure::kNone &&
+           n.depth >= search_.gradient_depth;
+  }
+
+  /// The most evaluations the next step on n may make (the monotonicity test and its
+  /// re-evaluation, or a split with its trials or scores).
+  int StepCost(const Node& n) const {
+    if (GradientDue(n)) return 2;
+    if (search_.split == SplitRule::kWidestRelative || n.bound.failure != Failure::kNone) return 2;
+    int wide = 0;
+    for (int d = 0; d < kDims; ++d) wide += splittable_[d] && n.box.hi[d] > n.box.lo[d];
+    if (search_.split == SplitRule::kBestBound) return 2 * wide;
+    return 2 + (n.age == 0 || n.age >= search_.rescore_every ? wide : 0);
   }
 
   /// The NumericalError of a box whose evaluation failed and cannot be resolved by splitting.
@@ -655,6 +689,7 @@ class DriftSearcher {
   /// |F + d| at a point in double (the parameter search's objective; not rigorous).
   double PointNorm(const double x[kDims]) const {
     TwoLinkParams<double> p;
+    p.drift_only = true;
     p.variant = params_.variant;
     p.uncertainty = params_.uncertainty;
     p.gravity = params_.gravity;
@@ -743,7 +778,7 @@ class DriftSearcher {
       }
       if (best < 0) return false;
       Halves(n.box, best, &kids[0].box, &kids[1].box);
-      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box), kids[k].age = 0;
+      for (int k = 0; k < 2; ++k) kids[k].bound = Evaluate(kids[k].box), kids[k].age = 0, kids[k].depth = n.depth + 1;
       boxes_ += 2;
       return true;
     }
@@ -781,6 +816,7 @@ class DriftSearcher {
         std::copy(score, score + kDims, kids[k].score);
         kids[k].age = age + 1;
         kids[k].monotonicity_tested = false;
+        kids[k].depth = n.depth + 1;
       }
       boxes_ += 2;
       return true;
@@ -800,6 +836,7 @@ class DriftSearcher {
         best_score = score, best_sum = sum;
         kids[0] = c[0];
         kids[1] = c[1];
+        kids[0].depth = kids[1].depth = n.depth + 1;
       }
     }
     return any;
