@@ -789,8 +789,13 @@ Verdict DecideVerdict(const EnvelopeCertificate& c, std::vector<std::string>* re
 namespace {
 
 /// Certification without margins (the unit the margin bisections repeat).
+/// `fixed_alpha` > 0: no alpha search, one solve per ellipsoid at (fixed_alpha,
+/// fixed_alpha_ultimate) (the margin bisections: a certificate found at a fixed alpha is a
+/// certificate, so the margins are lower bounds); `skip_ultimate` keeps `reuse_ultimate`.
 EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const ControllerBounds& ctl,
-                                const EnvelopeCertifyOptions& o, const EnclosedPremises* reuse) {
+                                const EnvelopeCertifyOptions& o, const EnclosedPremises* reuse,
+                                double fixed_alpha = 0.0, double fixed_alpha_ultimate = 0.0,
+                                const EllipsoidClaim* reuse_ultimate = nullptr) {
   std::string why;
   if (!envelope.IsValid(&why)) throw InputError(why);
   if (!o.IsValid(&why)) throw InputError("certify options: " + why);
@@ -849,7 +854,16 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
 
   // The invariant ellipsoid.
   spec.invariant = true;
-  AlphaSolve inv = SearchAlpha(spec, o, &c.alpha_history, &c.lmi_solves);
+  auto solve = [&](double fixed) {
+    if (fixed > 0) {
+      ++c.lmi_solves;
+      AlphaSolve s = SolveAtAlpha(spec, fixed);
+      c.alpha_history.emplace_back(fixed, s.ok ? s.objective : std::numeric_limits<double>::infinity());
+      return s;
+    }
+    return SearchAlpha(spec, o, &c.alpha_history, &c.lmi_solves);
+  };
+  AlphaSolve inv = solve(fixed_alpha);
   if (inv.ok) {
     c.invariant = inv.claim;
     const auto tv = std::chrono::steady_clock::now();
@@ -869,11 +883,15 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     c.invariance_ratio = std::numeric_limits<double>::infinity();
   }
   // The ultimate-bound ellipsoid.
-  spec.invariant = false;
-  AlphaSolve ult = SearchAlpha(spec, o, &c.alpha_history, &c.lmi_solves);
-  if (ult.ok) {
-    c.ultimate = ult.claim;
-    CompleteClaim(dyn, vertices, o.scale, prem.a0, prem.q0, ctl, &c.ultimate);
+  if (reuse_ultimate) {
+    c.ultimate = *reuse_ultimate;
+  } else {
+    spec.invariant = false;
+    AlphaSolve ult = solve(fixed_alpha_ultimate);
+    if (ult.ok) {
+      c.ultimate = ult.claim;
+      CompleteClaim(dyn, vertices, o.scale, prem.a0, prem.q0, ctl, &c.ultimate);
+    }
   }
   c.verdict = DecideVerdict(c, &c.reasons);
   return c;
@@ -883,7 +901,11 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
 
 EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const ControllerBounds& controller,
                                     const EnvelopeCertifyOptions& options) {
-  EnvelopeCertificate c = CertifyOnce(envelope, controller, options, nullptr);
+  std::string why;
+  if (!envelope.IsValid(&why)) throw InputError(why);
+  if (!options.IsValid(&why)) throw InputError("certify options: " + why);
+  const EnclosedPremises premises = EnclosePremises(envelope, controller, options.enclosure);
+  EnvelopeCertificate c = CertifyOnce(envelope, controller, options, &premises);
   if (c.scale != 1.0) return c;
   const bool ok = c.verdict == Verdict::kCertified;
   // Physical margins: the largest factor on one envelope quantity that still certifies.
@@ -895,12 +917,18 @@ EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const Con
       ++m.certifications;
       EnvelopeCertifyOptions o = options;
       o.margin_quantities.clear();
-      o.alpha_refine = std::min(o.alpha_refine, 4);
       const OperatingEnvelope e = envelope.Scaled(q, f);
-      std::string why;
-      if (!e.IsValid(&why)) return false;
+      std::string w;
+      if (!e.IsValid(&w)) return false;
+      // The reference box and the initial errors do not enter the premises or the ultimate
+      // ellipsoid: only the invariant one is solved again (at the certificate's alpha).
+      const bool same_premises = q == "reference" || q == "initial_error";
       try {
-        return CertifyOnce(e, controller, o, nullptr).verdict == Verdict::kCertified;
+        if (same_premises)
+          return CertifyOnce(e, controller, o, &premises, c.invariant.alpha, 0.0, &c.ultimate).verdict ==
+                 Verdict::kCertified;
+        const EnclosedPremises p = EnclosePremises(e, controller, o.enclosure);
+        return CertifyOnce(e, controller, o, &p, c.invariant.alpha, c.ultimate.alpha).verdict == Verdict::kCertified;
       } catch (const NumericalError&) {
         return false;
       }
