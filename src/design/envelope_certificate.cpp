@@ -741,6 +741,8 @@ void CompleteClaim(const ErrorDynamics& dyn, const std::vector<EnvelopeVertex>& 
   const double k_reach = internal::ProvedReach(c->P, dyn.Ku);
   double dmax = 0.0;
   for (int i = 0; i < n; ++i) dmax = std::max(dmax, (Ball(1.0) / Ball(ctl.g_m(i))).Upper());
+  c->k_reach = k_reach;
+  c->d_max = dmax;
   c->u_bound = MulUp(dmax, AddUp(AddUp(q0, ctl.f_M), k_reach));
 }
 

@@ -109,6 +109,8 @@ json ClaimJson(const design::EllipsoidClaim& c) {
           {"u_bound", Number(c.u_bound)},
           {"e_q_reach", Vector(c.e_q_reach)},
           {"e_qd_reach", Vector(c.e_qd_reach)},
+          {"k_reach", Number(c.k_reach)},
+          {"d_max", Number(c.d_max)},
           {"verified_min_eigenvalue", Number(c.verified_min_eigenvalue)},
           {"blocks", c.blocks},
           {"verified", c.verified}};
@@ -128,6 +130,8 @@ design::EllipsoidClaim ClaimFromJson(const json& j, const std::string& w, int si
   c.u_bound = GetNumberOrInf(j, "u_bound", w);
   c.e_q_reach = GetVector(j, "e_q_reach", w, n);
   c.e_qd_reach = GetVector(j, "e_qd_reach", w, n);
+  c.k_reach = GetNumberOrInf(j, "k_reach", w);
+  c.d_max = GetNumber(j, "d_max", w);
   c.verified_min_eigenvalue = GetNumberOrInf(j, "verified_min_eigenvalue", w);
   c.blocks = GetInt(j, "blocks", w);
   return c;

@@ -90,6 +90,10 @@ struct EllipsoidClaim {
   /// of the position and velocity errors |e_q,i|, |e_qd,i|.
   double e_bound = 0.0, z_bound = 0.0, u_bound = 0.0;
   Eigen::VectorXd e_q_reach, e_qd_reach;
+  /// max |K e-hat| over the ellipsoid (observer: e-hat = x-bar + e; state feedback: e), and
+  /// d_max = max_i 1/g_m,i: u_bound = d_max (q0 + f_M + k_reach). On {V <= c} the reaches
+  /// scale by sqrt(c).
+  double k_reach = 0.0, d_max = 0.0;
   /// Smallest verified eigenvalue over the negated vertex blocks (> 0: proved).
   double verified_min_eigenvalue = 0.0;
   int blocks = 0;
