@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fzlmi/core/error.hpp"
+
 namespace fzlmi::certify {
 
 void ReferenceSignal::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* qd, Eigen::VectorXd* qdd) const {
@@ -57,6 +59,23 @@ ReferenceSignal ReferenceSignal::SetPoint(const Eigen::VectorXd& q) {
   r.frequency.resize(q.size(), 0);
   r.phase.resize(q.size(), 0);
   return r;
+}
+
+sim::Reference ReferenceSignal::ToSimulatorReference() const {
+  sim::Reference ref = sim::Reference::Paper(joints(), sim::Reference::Kind::kRegulation);
+  if (IsSetPoint()) {
+    ref.set_point = offset;
+    return ref;
+  }
+  if (terms() != 1)
+    throw InputError("verify: a reference with more than one sinusoid per joint cannot be simulated (sampling.sinusoids must be 1)");
+  ref.kind = sim::Reference::Kind::kTracking;
+  ref.amplitude = amplitude.col(0);
+  ref.frequency = frequency.col(0);
+  ref.offset = offset;
+  ref.set_point = offset;
+  if (phase.cwiseAbs().maxCoeff() != 0.0) ref.phase = phase.col(0);
+  return ref;
 }
 
 }  // namespace fzlmi::certify

@@ -278,23 +278,6 @@ class CheckObserver final : public sim::SampleObserver<2> {
   RunDiagnostics diagnostics_;
 };
 
-sim::Reference ToSimReference(const ReferenceSignal& r) {
-  sim::Reference ref = sim::Reference::Paper(r.joints(), sim::Reference::Kind::kRegulation);
-  if (r.IsSetPoint()) {
-    ref.kind = sim::Reference::Kind::kRegulation;
-    ref.set_point = r.offset;
-    return ref;
-  }
-  if (r.terms() != 1 || r.phase.cwiseAbs().maxCoeff() != 0.0)
-    throw InputError("verify: a reference with more than one sinusoid per joint cannot be simulated (sampling.sinusoids must be 1)");
-  ref.kind = sim::Reference::Kind::kTracking;
-  ref.amplitude = r.amplitude.col(0);
-  ref.frequency = r.frequency.col(0);
-  ref.offset = r.offset;
-  ref.set_point = r.offset;
-  return ref;
-}
-
 }  // namespace
 
 Verifier::Verifier(const sim::Scenario& scenario, const CertificateView& certificate, const VerifySettings& settings)
@@ -411,7 +394,7 @@ sim::Scenario Verifier::ReplayScenario(int index) const {
   sc.robot.l1 = rs.lengths(0);
   sc.robot.l2 = rs.lengths(1);
   sc.simulation.uncertainty = rs.uncertainty;
-  sc.simulation.reference = ToSimReference(rs.reference);
+  sc.simulation.reference = rs.reference.ToSimulatorReference();
   sc.simulation.initial.x = rs.x0;
   sc.simulation.initial.x_hat = rs.xhat0;
   return sc;

@@ -66,12 +66,13 @@ struct BatchRef {
 };
 
 /// The references of W loops (two joints each): per lane, a set point, or tracking
-/// q_r,i = offset_i + a_i sin(w_i t), with the products Reference::Evaluate forms (a w and
-/// (-a w) w, precomputed: the same roundings).
+/// q_r,i = offset_i + a_i sin(w_i t + p_i), with the products Reference::Evaluate forms (a w and
+/// (-a w) w, precomputed: the same roundings). A lane without a phase takes w_i t as it stands
+/// (Reference::Evaluate adds no 0 there either).
 struct BatchReference {
-  M4 tracking;
-  bool any_tracking = false;
-  V4 set_point[2], frequency[2], amplitude[2], offset[2], aw[2], naww[2];
+  M4 tracking, phased;
+  bool any_tracking = false, any_phase = false;
+  V4 set_point[2], frequency[2], amplitude[2], offset[2], phase[2], aw[2], naww[2];
 };
 
 inline BatchReference MakeBatchReference(const Reference* const* refs) {
@@ -81,12 +82,15 @@ inline BatchReference MakeBatchReference(const Reference* const* refs) {
     const bool tracking = r.kind == Reference::Kind::kTracking;
     p.tracking[l] = tracking ? -1 : 0;
     p.any_tracking |= tracking;
+    p.phased[l] = tracking && r.HasPhase() ? -1 : 0;
+    p.any_phase |= tracking && r.HasPhase();
     for (int i = 0; i < 2; ++i) {
       p.set_point[i][l] = r.set_point[i];
       const double w = tracking ? r.frequency[i] : 0.0, a = tracking ? r.amplitude[i] : 0.0;
       p.frequency[i][l] = w;
       p.amplitude[i][l] = a;
       p.offset[i][l] = tracking ? r.offset[i] : 0.0;
+      p.phase[i][l] = tracking && r.HasPhase() ? r.phase[i] : 0.0;
       p.aw[i][l] = a * w;
       p.naww[i][l] = -a * w * w;
     }
@@ -110,7 +114,9 @@ FZLMI_LANES_INLINE void EvaluateReferenceLanes(const BatchReference& p, double t
   const V4 tv = fzlmi::internal::Splat(t);
   for (int i = 0; i < 2; ++i) {
     V4 sn, cs;
-    fzlmi::internal::SinCosLanes<kAvx2>(p.frequency[i] * tv, &sn, &cs);
+    V4 arg = p.frequency[i] * tv;
+    if (p.any_phase) arg = p.phased ? arg + p.phase[i] : arg;
+    fzlmi::internal::SinCosLanes<kAvx2>(arg, &sn, &cs);
     r->q[i] = p.tracking ? p.offset[i] + p.amplitude[i] * sn : p.set_point[i];
     r->qd[i] = p.tracking ? p.aw[i] * cs : zero;
     r->qdd[i] = p.tracking ? p.naww[i] * sn : zero;

@@ -26,11 +26,16 @@ void Reference::Evaluate(double t, double* q, double* qd, double* qdd) const {
     }
     return;
   }
+  const bool has_phase = HasPhase();
   for (int i = 0; i < n; i += 2) {
     const int lanes = n - i >= 2 ? 2 : 1;
-    double phase[2], sn[2], cs[2];
-    for (int k = 0; k < 2; ++k) phase[k] = frequency[i + (k < lanes ? k : 0)] * t;
-    internal::SinCos2(phase, sn, cs);
+    double arg[2], sn[2], cs[2];
+    for (int k = 0; k < 2; ++k) {
+      const int j = i + (k < lanes ? k : 0);
+      arg[k] = frequency[j] * t;
+      if (has_phase) arg[k] += phase[j];
+    }
+    internal::SinCos2(arg, sn, cs);
     for (int k = 0; k < lanes; ++k) {
       const double w = frequency[i + k], a = amplitude[i + k];
       q[i + k] = offset[i + k] + a * sn[k];
@@ -46,7 +51,12 @@ bool Reference::IsValid(std::string* why) const {
     if (why) *why = "set_point, amplitude, frequency and offset need one entry per joint";
     return false;
   }
-  if (!set_point.allFinite() || !amplitude.allFinite() || !frequency.allFinite() || !offset.allFinite()) {
+  if (phase.size() != 0 && phase.size() != n) {
+    if (why) *why = "phase needs one entry per joint (or none)";
+    return false;
+  }
+  if (!set_point.allFinite() || !amplitude.allFinite() || !frequency.allFinite() || !offset.allFinite() ||
+      !phase.allFinite()) {
     if (why) *why = "reference values must be finite";
     return false;
   }

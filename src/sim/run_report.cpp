@@ -29,10 +29,12 @@ std::string RunSummaryJson(const Scenario& sc, const ClosedLoop<2>& loop, const 
   j["reference"] = ToString(sim.reference.kind);
   if (sim.reference.kind == Reference::Kind::kRegulation)
     j["set_point"] = Vec(sim.reference.set_point);
-  else
+  else {
     j["tracking"] = {{"amplitude", Vec(sim.reference.amplitude)},
                      {"frequency", Vec(sim.reference.frequency)},
                      {"offset", Vec(sim.reference.offset)}};
+    if (sim.reference.HasPhase()) j["tracking"]["phase"] = Vec(sim.reference.phase);
+  }
   j["uncertainty"] = robot::ToString(sim.uncertainty);
   j["mode"] = ToString(sim.mode);
   j["model"] = loop.robot().name();

@@ -41,10 +41,11 @@ SimulationConfig ReadSimulationConfig(const std::optional<io::ConfigNode>& secti
                                                                                    : Reference::Kind::kRegulation;
   c.reference.set_point = ReadVectorOr(s, "set_point", c.reference.set_point, n);
   if (auto tr = s.Find("tracking")) {
-    if (!tr->IsMap()) tr->Fail("expected a map with amplitude, frequency, offset");
+    if (!tr->IsMap()) tr->Fail("expected a map with amplitude, frequency, offset, phase");
     c.reference.amplitude = ReadVectorOr(*tr, "amplitude", c.reference.amplitude, n);
     c.reference.frequency = ReadVectorOr(*tr, "frequency", c.reference.frequency, n);
     c.reference.offset = ReadVectorOr(*tr, "offset", c.reference.offset, n);
+    if (auto ph = tr->Find("phase")) c.reference.phase = ph->AsVector(n);
   }
   const std::string unc = s.Choice("uncertainty", {"none", "tau_d", "tau_c", "both"}, "none");
   robot::ParseUncertainty(unc, &c.uncertainty);
@@ -167,7 +168,7 @@ void CheckInitialParameters(const Scenario& sc, const io::ConfigNode& root) {
 
 Scenario ReadScenario(const io::Config& config) {
   const io::ConfigNode root = config.Root();
-  for (const char* other : {"uncertainty_set", "certify", "design", "verify"}) root.Skip(other);
+  for (const char* other : {"uncertainty_set", "envelope", "certify", "design", "verify"}) root.Skip(other);
   Scenario sc;
   sc.robot = robot::ReadTwoLinkArmOptions(root["robot"]);
   const int n = 2;

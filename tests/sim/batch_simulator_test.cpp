@@ -83,6 +83,8 @@ Lane MakeLane(int k, double coupling = 1.0, bool per_joint = false) {
     sc.simulation.reference = Reference::Paper(2, Reference::Kind::kTracking);
     sc.simulation.reference.amplitude = Eigen::Vector2d(2.0 - 0.2 * k, 1.5);
     sc.simulation.reference.frequency = Eigen::Vector2d(3.0, 2.0 + 0.5 * k);
+    // A phased reference next to unphased ones in the same batch (each lane adds its own).
+    if (k % 4 == 1) sc.simulation.reference.phase = Eigen::Vector2d(0.7 + 0.1 * k, -1.3);
   }
   sc.simulation.initial.x = Eigen::Vector4d(0.5 - 0.1 * k, 2.0, -0.5, 1.0 + 0.2 * k);
   sc.simulation.initial.x_hat = Eigen::Vector4d(0.5 - 0.1 * k, 0.0, -0.5, 0.1 * k);

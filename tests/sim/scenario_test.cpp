@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -109,6 +110,30 @@ TEST(Scenario, APerJointInitialThetaGUnderTheFrobeniusReadingIsCheckedAgainstThe
   const std::string e = ErrorOf(Paper({frob, {"    theta_g: 1.0 ", "    theta_g: [0.55, 0.7] "}}));
   EXPECT_NE(e.find("key 'simulation.initial.theta_g'"), std::string::npos) << e;
   EXPECT_NE(e.find("|Theta_g(0)|"), std::string::npos) << e;
+}
+
+// simulation.tracking.phase: q_r,i = offset_i + a_i sin(w_i t + p_i); absent, no phase at all.
+TEST(Scenario, TrackingPhaseIsReadAndShiftsTheSine) {
+  const Scenario none = Read(Paper({{"  reference: regulation", "  reference: tracking"}}));
+  EXPECT_FALSE(none.simulation.reference.HasPhase());
+  const Scenario a = Read(Paper({{"  reference: regulation", "  reference: tracking"},
+                                 {"  tracking:", "  tracking:\n    phase: [0.5, -1.0]"}}));
+  const Reference& r = a.simulation.reference;
+  ASSERT_TRUE(r.HasPhase());
+  for (double t : {0.0, 0.37, 2.5}) {
+    double q[2], qd[2], qdd[2];
+    r.Evaluate(t, q, qd, qdd);
+    for (int i = 0; i < 2; ++i) {
+      const double arg = r.frequency[i] * t + r.phase[i];
+      EXPECT_NEAR(q[i], r.offset[i] + r.amplitude[i] * std::sin(arg), 1e-14) << t;
+      EXPECT_NEAR(qd[i], r.amplitude[i] * r.frequency[i] * std::cos(arg), 1e-13) << t;
+      EXPECT_NEAR(qdd[i], -r.amplitude[i] * r.frequency[i] * r.frequency[i] * std::sin(arg), 1e-12) << t;
+    }
+  }
+  EXPECT_NE(ErrorOf(Paper({{"  reference: regulation", "  reference: tracking"},
+                           {"  tracking:", "  tracking:\n    phase: [0.5]"}}))
+                .find("simulation.tracking.phase"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "fzlmi/sim/reference.hpp"
+
 namespace fzlmi::certify {
 
 struct ReferenceSignal {
@@ -31,6 +33,12 @@ struct ReferenceSignal {
   bool IsValid(std::string* why) const;
 
   static ReferenceSignal SetPoint(const Eigen::VectorXd& q);
+
+  /// The simulator's reference for this signal: regulation for a set point, tracking with
+  /// one sinusoid per joint otherwise (a phase only when some phase is not 0, so that a
+  /// signal without one simulates as it always did). InputError for more than one sinusoid
+  /// per joint (the simulator has one).
+  sim::Reference ToSimulatorReference() const;
 };
 
 }  // namespace fzlmi::certify
