@@ -797,7 +797,8 @@ namespace {
 EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const ControllerBounds& ctl,
                                 const EnvelopeCertifyOptions& o, const EnclosedPremises* reuse,
                                 double fixed_alpha = 0.0, double fixed_alpha_ultimate = 0.0,
-                                const EllipsoidClaim* reuse_ultimate = nullptr) {
+                                const EllipsoidClaim* reuse_ultimate = nullptr,
+                                const EnvelopeCertificate* claimed = nullptr) {
   std::string why;
   if (!envelope.IsValid(&why)) throw InputError(why);
   if (!o.IsValid(&why)) throw InputError("certify options: " + why);
@@ -865,7 +866,18 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     }
     return SearchAlpha(spec, o, &c.alpha_history, &c.lmi_solves);
   };
-  AlphaSolve inv = solve(fixed_alpha);
+  // A claimed certificate (CheckEnvelopeCertificate): its ellipsoids are verified, never solved for.
+  auto given = [](const EllipsoidClaim& g) {
+    AlphaSolve s;
+    s.ok = g.P.size() > 0;
+    s.claim.P = g.P;
+    s.claim.alpha = g.alpha;
+    s.claim.beta_a = g.beta_a;
+    s.claim.beta_r = g.beta_r;
+    return s;
+  };
+  AlphaSolve inv = claimed ? given(claimed->invariant) : solve(fixed_alpha);
+  if (inv.ok && inv.claim.P.rows() != N) inv.ok = false;
   if (inv.ok) {
     c.invariant = inv.claim;
     const auto tv = std::chrono::steady_clock::now();
@@ -875,9 +887,10 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     const double v0 = internal::MaxOverBoxVertices(c.invariant.P, spec.z0_lo, spec.z0_hi);
     c.initial_set_contained = v0 <= 1.0;
     double ratio = 0.0;
+    const double inf = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
-      ratio = std::max(ratio, c.invariant.e_q_reach(i) / c.room(2 * i));
-      ratio = std::max(ratio, c.invariant.e_qd_reach(i) / c.room(2 * i + 1));
+      ratio = std::max(ratio, c.room(2 * i) > 0 ? c.invariant.e_q_reach(i) / c.room(2 * i) : inf);
+      ratio = std::max(ratio, c.room(2 * i + 1) > 0 ? c.invariant.e_qd_reach(i) / c.room(2 * i + 1) : inf);
     }
     c.invariance_ratio = ratio * ratio;
     c.invariance_closes = ratio < 1.0;
@@ -889,7 +902,8 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     c.ultimate = *reuse_ultimate;
   } else {
     spec.invariant = false;
-    AlphaSolve ult = solve(fixed_alpha_ultimate);
+    AlphaSolve ult = claimed ? given(claimed->ultimate) : solve(fixed_alpha_ultimate);
+    if (ult.ok && ult.claim.P.rows() != N) ult.ok = false;
     if (ult.ok) {
       c.ultimate = ult.claim;
       CompleteClaim(dyn, vertices, o.scale, prem.a0, prem.q0, ctl, &c.ultimate);
@@ -900,6 +914,35 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
 }
 
 }  // namespace
+
+namespace internal {
+
+EnvelopeCertificate ReverifyClaims(const EnvelopeCertificate& claimed, const OperatingEnvelope& envelope,
+                                   const ControllerBounds& controller, const EnvelopeCertifyOptions& options) {
+  EnvelopeCertifyOptions o = options;
+  o.loop = claimed.loop;
+  o.scale = claimed.scale;
+  return CertifyOnce(envelope, controller, o, nullptr, 0.0, 0.0, nullptr, &claimed);
+}
+
+bool MarginCertifies(const EnvelopeCertificate& base, const std::string& quantity, double factor,
+                     const EnvelopeCertifyOptions& options) {
+  const OperatingEnvelope e = base.envelope.Scaled(quantity, factor);
+  std::string w;
+  if (!e.IsValid(&w)) return false;
+  EnvelopeCertifyOptions o = options;
+  o.loop = base.loop;
+  try {
+    const EnclosedPremises p = EnclosePremises(e, base.controller, o.enclosure);
+    const bool same = quantity == "reference" || quantity == "initial_error";
+    return CertifyOnce(e, base.controller, o, &p, base.invariant.alpha, base.ultimate.alpha, same ? &base.ultimate : nullptr)
+               .verdict == Verdict::kCertified;
+  } catch (const NumericalError&) {
+    return false;
+  }
+}
+
+}  // namespace internal
 
 EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const ControllerBounds& controller,
                                     const EnvelopeCertifyOptions& options) {

@@ -61,4 +61,15 @@ double ProvedReach(const Eigen::MatrixXd& P, const Eigen::MatrixXd& C);
 /// Rigorous upper bound of z^T P z over the vertices of the box [lo, hi].
 double MaxOverBoxVertices(const Eigen::MatrixXd& P, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
 
+/// The certificate rebuilt from the premises of (envelope, controller) around the
+/// ellipsoids (P, alpha, beta) of `claimed`: verified again, every bound recomputed, the
+/// verdict decided again. Nothing else of `claimed` is read.
+EnvelopeCertificate ReverifyClaims(const EnvelopeCertificate& claimed, const OperatingEnvelope& envelope,
+                                   const ControllerBounds& controller, const EnvelopeCertifyOptions& options);
+
+/// Whether the envelope of `base` with `quantity` scaled by `factor` certifies at the
+/// alphas of `base` (what a physical margin claims).
+bool MarginCertifies(const EnvelopeCertificate& base, const std::string& quantity, double factor,
+                     const EnvelopeCertifyOptions& options);
+
 }  // namespace fzlmi::design::internal

@@ -18,10 +18,14 @@ const std::vector<std::string>& CertifiedSections() {
 }
 
 std::string ResolveCondition(const io::ConfigNode& root, const std::string& flag) {
+  std::string cfg;
+  if (root.Has("certify")) {
+    const io::ConfigNode cs = root["certify"];
+    if (cs.IsMap() && cs.Has("condition"))
+      cfg = cs.Choice("condition", {"sf", "ob57", "obd", "ob_envelope", "sf_envelope"});
+  }
   if (!flag.empty()) return flag;
-  if (const auto cs = root.Find("certify"))
-    if (cs->Has("condition"))
-      return cs->Choice("condition", {"sf", "ob57", "obd", "ob_envelope", "sf_envelope"});
+  if (!cfg.empty()) return cfg;
   return root.Has("envelope") ? "ob_envelope" : "obd";
 }
 
