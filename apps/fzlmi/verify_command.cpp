@@ -1,5 +1,11 @@
-// `fzlmi verify CERTIFICATE_OR_CONFIG`: a simulation campaign that checks every bound a
-// certificate claims on the closed loop (docs/verification.md, docs/usage.md).
+// `fzlmi verify CERTIFICATE_OR_CONFIG`: a simulation campaign that checks every claim of a
+// certificate on the closed loop (docs/verification.md, docs/usage.md).
+//  - An envelope certificate (ob_envelope, sf_envelope) is a claim about the real loop: it is
+//    checked against the config first (design::CheckEnvelopeCertificate: nothing it says about
+//    itself is trusted), then every recomputed claim and premise is checked along runs of the
+//    real loop drawn from its envelope (certify/envelope_verifier.hpp).
+//  - A scaled-set certificate (sf, ob57, obd) describes a scaled plant, not the real robot: its
+//    campaign runs only with --diagnostic, and says so in its first line.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +16,9 @@
 
 #include "command.hpp"
 #include "fzlmi/certify/campaign.hpp"
+#include "fzlmi/certify/envelope_verifier.hpp"
+#include "fzlmi/certify/envelope_verify_config.hpp"
+#include "fzlmi/certify/envelope_verify_report.hpp"
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/certify/verify_config.hpp"
 #include "fzlmi/certify/verify_report.hpp"
@@ -17,7 +26,11 @@
 #include "fzlmi/certify/certificate_view.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
+#include "fzlmi/design/envelope_check.hpp"
+#include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/digest.hpp"
+#include "fzlmi/io/envelope_certificate_json.hpp"
 #include "fzlmi/io/plot.hpp"
 #include "fzlmi/io/staged_output.hpp"
 #include "fzlmi/sim/scenario.hpp"
@@ -35,6 +48,7 @@ struct VerifyFlags {
   std::string out = "verify-out";
   bool no_plots = false;
   bool quiet = false;
+  bool diagnostic = false;
 };
 
 // Given a config, verify certifies it first, exactly as `fzlmi certify CONFIG` would (the
@@ -88,6 +102,122 @@ bool LooksLikeJson(const std::string& text) {
   return false;
 }
 
+std::string Joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& r : items) s += (s.empty() ? "" : "; ") + r;
+  return s;
+}
+
+// An envelope certificate (or an envelope config, certified here) checked on the real loop.
+int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certificate_given,
+                      const std::string& config_file) {
+  if (f.diagnostic)
+    throw InputError("--diagnostic: applies to scaled-set certificates (sf, ob57, obd) only; an envelope certificate "
+                     "is checked on the real loop");
+  if (!f.bounds.empty())
+    throw InputError("--bounds: applies to scaled-set certificates only; an envelope certificate's bounds are its own");
+  // The config first (strictly), so that a bad key is named whatever else is wrong.
+  design::EnvelopeCertificate claimed;
+  design::EnvelopeOverrides ov;
+  if (certificate_given) {
+    claimed = io::EnvelopeCertificateFromJson(text, f.input);
+    ov.condition = design::ConditionName(claimed.loop);  // the certificate says which loop it is about
+  }
+  const io::Config config = io::Config::Load(config_file);
+  const io::ConfigNode root = config.Root();
+  const design::EnvelopeSetup setup = design::ReadEnvelopeSetup(root, ov);
+  certify::EnvelopeVerifySettings settings = certify::ReadEnvelopeVerifySettings(root);
+  for (const char* s : {"simulation", "design", "uncertainty_set"}) root.Skip(s);
+  config.RejectUnknownKeys();
+  const sim::Scenario scenario = sim::ReadScenario(io::Config::Load(config_file));
+  if (f.runs) {
+    if (*f.runs < 1 || *f.runs > 100000000) throw InputError("--runs: must be in [1, 1e8]");
+    settings.runs = static_cast<int>(*f.runs);
+  }
+  if (f.seed) {
+    if (*f.seed < 0) throw InputError("--seed: must be >= 0");
+    settings.seed = static_cast<std::uint64_t>(*f.seed);
+  }
+  if (f.jobs) {
+    if (*f.jobs < 0) throw InputError("--jobs: must be >= 0 (0: every hardware thread)");
+    settings.jobs = *f.jobs;
+  }
+  if (f.t_end) {
+    if (!(*f.t_end > 0.0) || !std::isfinite(*f.t_end)) throw InputError("--t-end: must be a positive number of seconds");
+    settings.t_end = *f.t_end;
+  }
+  if (f.dt) {
+    if (!(*f.dt > 0.0) || !std::isfinite(*f.dt)) throw InputError("--dt: must be a positive number of seconds");
+    settings.dt = *f.dt;
+  }
+  if (!f.no_plots && !io::GnuplotAvailable())
+    throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
+  io::StagedOutput out(f.out);  // checks the folder before anything long runs
+
+  const std::string sha = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
+  design::EnvelopeCertificate recomputed;
+  certify::EnvelopeReportInputs in;
+  in.input_file = f.input;
+  in.config_file = config_file;
+  in.plots = !f.no_plots;
+  if (certificate_given) {
+    const design::EnvelopeCheckResult check = design::CheckEnvelopeCertificate(claimed, setup, sha);
+    if (!check.matches_config)
+      throw InputError(f.input + ": a certificate for another config than " + config_file + " (" + Joined(check.problems) + ")");
+    if (check.verdict != design::Verdict::kCertified) {
+      std::cerr << "fzlmi verify: " << f.input << ": not certified: nothing to verify (recomputed from " << config_file
+                << ": " << Joined(check.recomputed.reasons) << ")\n";
+      return kExitNegative;
+    }
+    if (!check.consistent) {
+      std::cerr << "fzlmi verify: " << f.input << ": FAILED: the certificate's claims do not hold when recomputed from "
+                << config_file << " (" << Joined(check.problems) << "); `fzlmi check` lists them\n";
+      return kExitNegative;
+    }
+    recomputed = check.recomputed;
+  } else {
+    // Certified here as `fzlmi certify` would, without the margins (not claims the runs check).
+    design::EnvelopeCertifyOptions o = setup.options;
+    o.margin_quantities.clear();
+    recomputed = design::CertifyEnvelope(setup.envelope, setup.controller, o);
+    recomputed.config_sha256 = sha;
+    in.certified_here = true;
+    if (recomputed.verdict != design::Verdict::kCertified) {
+      std::cerr << "fzlmi verify: " << config_file << ": not certified: nothing to verify ("
+                << Joined(recomputed.reasons) << ")\n";
+      return kExitNegative;
+    }
+  }
+
+  const certify::EnvelopeVerifier verifier(scenario, recomputed, settings);
+  certify::RunnerOptions ro;
+  ro.jobs = settings.jobs;
+  std::optional<certify::ProgressBar> bar;
+  if (!f.quiet && StderrIsTerminal()) {
+    bar.emplace(std::cerr, "verify");
+    ro.progress = [&](const certify::CampaignProgress& p) { bar->Update(p); };
+  }
+  const certify::EnvelopeCampaignResult result = verifier.Run(ro);
+  if (bar) bar->Finish();
+  certify::WriteEnvelopeVerifyOutputs(verifier, result, in, &out);
+  out.Commit();
+  if (result.violated()) {
+    // Loud whatever --quiet says: a certified claim about the real loop failed.
+    std::cerr << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n";
+  }
+  if (!f.quiet) {
+    std::cout << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n";
+    for (int k = 0; k < certify::kEnvelopeCheckCount; ++k) {
+      const auto& w = result.worst[static_cast<size_t>(k)];
+      if (!w.checked()) continue;
+      std::cout << "  " << certify::ToString(certify::EnvelopeCheckFromIndex(k)) << ": worst ratio " << w.ratio << " (run "
+                << w.run << ", t = " << w.time << " s)" << (w.violations ? ", VIOLATED" : "") << "\n";
+    }
+    std::cout << "  outputs: " << f.out << "/verify.json, report.md\n";
+  }
+  return result.violated() ? kExitNegative : kExitOk;
+}
+
 int RunVerify(const VerifyFlags& f) {
   if (std::filesystem::is_directory(f.input))
     throw InputError(f.input + ": is a folder, not a certificate or a config");
@@ -105,8 +235,19 @@ int RunVerify(const VerifyFlags& f) {
   }
   if (std::filesystem::is_directory(config_file))
     throw InputError(config_file + ": is a folder, not a config");
+  {
+    bool envelope = false;
+    if (certificate_given) {
+      envelope = io::IsEnvelopeCertificateJson(text);
+    } else {
+      const io::Config probe = io::Config::Load(config_file);
+      design::EnvelopeLoop loop;
+      envelope = design::ParseEnvelopeCondition(design::ResolveCondition(probe.Root(), ""), &loop);
+    }
+    if (envelope) return RunEnvelopeVerify(f, text, certificate_given, config_file);
+  }
 
-  // The config first (strictly), so that a bad key is named whatever else is wrong.
+  // A scaled-set certificate: the config first (strictly), so that a bad key is named whatever else is wrong.
   const io::Config scenario_cfg = io::Config::Load(config_file);
   const sim::Scenario scenario = sim::ReadScenario(scenario_cfg);
   const io::Config verify_cfg = io::Config::Load(config_file);
@@ -138,6 +279,14 @@ int RunVerify(const VerifyFlags& f) {
     settings.dt = *f.dt;
   }
   if (!f.bounds.empty()) settings.bounds = f.bounds == "printed" ? certify::BoundForms::kPrinted : certify::BoundForms::kCorrected;
+  if (!f.diagnostic) {
+    std::cerr << "fzlmi verify: " << f.input << ": a scaled-set " << (certificate_given ? "certificate" : "config")
+              << " (conditions sf, ob57, obd) describes a plant with a scaled input coupling, not the real robot, so no "
+                 "campaign of it can say a certificate of the real loop passed: certify with an envelope condition "
+                 "(certify.condition: sf_envelope or ob_envelope, with an envelope section) and verify that "
+                 "certificate, or pass --diagnostic to run the scaled-plant diagnostic\n";
+    return kExitNegative;
+  }
   if (!f.no_plots && !io::GnuplotAvailable())
     throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
   io::StagedOutput out(f.out);  // checks the folder before anything long runs
@@ -179,7 +328,7 @@ int RunVerify(const VerifyFlags& f) {
   out.Commit();
 
   if (!f.quiet) {
-    std::cout << "fzlmi verify: " << (result.violated() ? "VIOLATED" : "passed") << ": " << result.violating_runs
+    std::cout << "fzlmi verify --diagnostic (a scaled plant, not the real robot): " << (result.violated() ? "VIOLATED" : "passed") << ": " << result.violating_runs
               << " of " << result.runs << " runs violated a certified bound";
     if (result.incomplete_runs) std::cout << ", " << result.incomplete_runs << " did not reach t_end";
     if (result.runs_outside_set)
@@ -199,7 +348,7 @@ int RunVerify(const VerifyFlags& f) {
 
 std::function<int()> SetupVerify(CLI::App& parent) {
   auto flags = std::make_shared<VerifyFlags>();
-  auto* cmd = parent.add_subcommand("verify", "Check a certificate's bounds on the closed loop by a simulation campaign");
+  auto* cmd = parent.add_subcommand("verify", "Check a certificate's claims on the closed loop by a simulation campaign");
   cmd->add_option("CERTIFICATE_OR_CONFIG", flags->input,
                   "certificate.json (with --config) or a config (certified first)")
       ->required();
@@ -209,11 +358,14 @@ std::function<int()> SetupVerify(CLI::App& parent) {
   cmd->add_option("--jobs", flags->jobs, "worker threads (default 0: every hardware thread)");
   cmd->add_option("--t-end", flags->t_end, "simulated time per run (s; default verify.t_end, else simulation.t_end)");
   cmd->add_option("--dt", flags->dt, "integration step (s; default verify.dt, else simulation.dt)");
-  cmd->add_option("--bounds", flags->bounds, "which bounds to check: corrected (default) or printed")
+  cmd->add_option("--bounds", flags->bounds, "scaled-set certificates (--diagnostic): which bounds to check, corrected (default) or printed")
       ->check(CLI::IsMember({"corrected", "printed"}));
   cmd->add_option("--out", flags->out, "output folder (default verify-out)");
   cmd->add_flag("--no-plots", flags->no_plots, "do not write PNG plots (no gnuplot needed)");
   cmd->add_flag("--quiet", flags->quiet, "no progress bar and no summary on standard output");
+  cmd->add_flag("--diagnostic", flags->diagnostic,
+                "run the campaign of a scaled-set certificate (sf, ob57, obd): a diagnostic of a scaled plant, not a "
+                "check of the real robot");
   return [flags] { return RunVerify(*flags); };
 }
 

@@ -219,7 +219,9 @@ void EnvelopeRunChecker::Observe(const EnvelopeSample& s) {
   const double dv2 = 2.0 * p2z_.dot(zdot_);
   level_ = k.UltimateLevel(v2_0_, t);
   const double root = std::sqrt(level_);
-  Record(EnvelopeCheck::kUltimateSet, Ratio(v2_, level_), t);
+  // At t = 0 with V2(z(0)) > 1 the level is V2(z(0)) itself: the ratio is 1 by definition, not
+  // an observation, and would hide every later one.
+  if (t > 0 || v2_0_ <= 1.0) Record(EnvelopeCheck::kUltimateSet, Ratio(v2_, level_), t);
   Record(EnvelopeCheck::kUltimateError, Ratio(e_norm, k.ultimate.e_bound * root), t);
   Record(EnvelopeCheck::kUltimateInput, Ratio(u_norm, k.ultimate.d_max * (k.q0 + k.f_M + k.ultimate.k_reach * root)), t);
 

@@ -97,6 +97,7 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
   const CertificateView& cert = v.certificate();
   json j;
   j["tool"] = std::string("fzlmi ") + Version();
+  j["diagnostic"] = "a scaled-set certificate checked on the plant it describes, not the real robot";
   j["verdict"] = r.violated() ? "violated" : "passed";
   j["runs"] = r.runs;
   j["violations"] = r.violating_runs;
@@ -448,7 +449,10 @@ void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const Report
 
   // report.md
   std::ostringstream md;
-  md << "# Verification campaign\n\n";
+  md << "**Diagnostic of a scaled plant, not the real robot**: this campaign checks a scaled-set certificate (condition "
+     << v.certificate().condition << ") on the plant that certificate describes; it says nothing about the real loop "
+     << "(certify with an envelope condition, ob_envelope or sf_envelope, for a claim about the real robot).\n\n";
+  md << "# Verification campaign (diagnostic)\n\n";
   md << "Verdict: **" << (r.violated() ? "VIOLATED" : "passed") << "** (" << r.violating_runs << " of " << r.runs
      << " runs violated a certified bound";
   if (r.incomplete_runs) md << ", " << r.incomplete_runs << " runs did not reach t_end";

@@ -101,7 +101,7 @@ std::vector<Command> ConfigCommands() {
   for (const Command& c : std::vector<Command>{{"simulate", {"--t-end", "0.01"}},
                                                {"certify", {}},
                                                {"design", {}},
-                                               {"verify", {"--runs", "2"}}}) {
+                                               {"verify", {"--runs", "2", "--diagnostic"}}}) {
     if (HasSubcommand(c.name)) out.push_back(c);
   }
   return out;

@@ -32,7 +32,8 @@ TEST(ConfigDoc, EveryKeyReadIsDocumented) {
       {"simulate", {"CONFIG", "--t-end", "0.01", "--out", "OUT"}},
       {"certify", {"CONFIG", "--out", "OUT"}},
       {"design", {"CONFIG", "--condition", "sf", "--budget", "4", "--no-plots", "--out", "OUT"}},
-      {"verify", {"CERT", "--config", "CONFIG", "--runs", "2", "--t-end", "0.05", "--no-plots", "--quiet", "--out", "OUT"}},
+      {"verify", {"CERT", "--config", "CONFIG", "--runs", "2", "--t-end", "0.05", "--no-plots", "--quiet", "--out", "OUT",
+                  "--diagnostic"}},
       {"design", {"CONFIG", "--grid", "paper:2,2,2", "--budget", "2", "--no-refine", "--no-plots", "--out", "OUT"}},
   };
   const fs::path cert = fs::path(FZLMI_SOURCE_DIR) / "tests" / "certify" / "data" / "paper_obd_certificate.json";

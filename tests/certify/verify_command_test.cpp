@@ -1,5 +1,5 @@
-// `fzlmi verify` end to end: outputs, exit statuses, bad input, and the replay of the
-// saved worst run by `fzlmi simulate`.
+// `fzlmi verify --diagnostic` (scaled-set certificates) end to end: outputs, exit statuses,
+// bad input, and the replay of the saved worst run by `fzlmi simulate`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,7 +33,7 @@ class VerifyCommand : public ::testing::Test {
   }
   std::vector<std::string> Args(const fs::path& cert, const fs::path& out, const std::string& runs = "16") {
     return {"verify", cert.string(), "--config", testing::PaperConfigPath(), "--runs", runs, "--t-end", "1",
-            "--dt", "1e-3", "--jobs", "2", "--out", out.string(), "--no-plots", "--quiet"};
+            "--dt", "1e-3", "--jobs", "2", "--out", out.string(), "--no-plots", "--quiet", "--diagnostic"};
   }
   fs::path dir_;
 };
@@ -94,8 +94,8 @@ TEST_F(VerifyCommand, BadInputExitsTwoWithOneLineAndNoFiles) {
     std::string needle;
   };
   std::vector<Case> cases = {
-      {{"verify", cert.string(), "--out", out.string()}, "--config"},
-      {{"verify", (dir_ / "missing.json").string(), "--out", out.string()}, "missing.json"},
+      {{"verify", cert.string(), "--out", out.string(), "--diagnostic"}, "--config"},
+      {{"verify", (dir_ / "missing.json").string(), "--out", out.string(), "--diagnostic"}, "missing.json"},
       {Args(cert, out, "0"), "--runs"},
   };
   // Not certified: refused.
@@ -109,7 +109,7 @@ TEST_F(VerifyCommand, BadInputExitsTwoWithOneLineAndNoFiles) {
   // A typo in the verify section of the config.
   const fs::path cfg = dir_ / "typo.yaml";
   std::ofstream(cfg) << Slurp(testing::PaperConfigPath()) << "\nverify:\n  runz: 3\n";
-  cases.push_back({{"verify", cert.string(), "--config", cfg.string(), "--out", out.string()}, "verify.runz"});
+  cases.push_back({{"verify", cert.string(), "--config", cfg.string(), "--out", out.string(), "--diagnostic"}, "verify.runz"});
   for (const auto& c : cases) {
     const auto r = RunCli(c.args);
     EXPECT_EQ(r.status, 2) << c.needle << ": " << r.err;
@@ -137,7 +137,7 @@ TEST_F(VerifyCommand, AConfigIsCertifiedFirstAsCertifyWould) {
     std::vector<std::string> a = {"verify", input.string()};
     if (with_config) a.insert(a.end(), {"--config", cfg.string()});
     a.insert(a.end(), {"--runs", "4", "--t-end", "1", "--dt", "1e-3", "--jobs", "2", "--out", out.string(),
-                       "--no-plots", "--quiet"});
+                       "--no-plots", "--quiet", "--diagnostic"});
     return a;
   };
   const auto direct = RunCli(args(cfg, dir_ / "direct", false));

@@ -8,7 +8,8 @@
 ///    |e| <= e_bound, `invariant_z` |z| <= z_bound (observer loop), `invariant_reach`
 ///    |e_q,i| <= e_q_reach_i and |e_qd,i| <= e_qd_reach_i, `invariant_u` |u| <= u_bound;
 ///  - the ultimate ellipsoid at the level it guarantees at t,
-///    c(t) = 1 + max(V2(z(0)) - 1, 0) exp(-alpha2 t): `ultimate_set` V2(z(t)) <= c(t),
+///    c(t) = 1 + max(V2(z(0)) - 1, 0) exp(-alpha2 t): `ultimate_set` V2(z(t)) <= c(t) (not at
+///    t = 0 when V2(z(0)) > 1, where it holds with equality by definition),
 ///    `ultimate_e` |e| <= e_bound sqrt(c(t)), `ultimate_u` |u| <= d_max (q0 + f_M + k_reach sqrt(c(t)));
 ///  - the envelope: `position` q(t) in the position box (|q_i - centre_i| / half-width_i),
 ///    `velocity` |qd_i| / qd_max_i;
