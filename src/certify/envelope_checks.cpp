@@ -56,16 +56,55 @@ double SpectralNorm2(const Eigen::Matrix2d& m) {
   return std::sqrt(std::max(0.5 * tr + disc, 0.0));
 }
 
+// Ratio of checks.hpp, inlined here (called 20 times per sample).
+inline double R(double observed, double bound) {
+  if (bound > 0.0) return observed / bound;
+  return observed > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+}
+
+template <int N>
+struct ModelOf {
+  Eigen::Matrix<double, N, N> P1, P2, A0;  // the ellipsoids; the error model's A_cl(0)
+  Eigen::Matrix<double, N, 2> Ba, Br;      // A_cl(E) z = A_cl(0) z + B_a E (K_u z): B_a is [B; -B] or -B
+  Eigen::Matrix<double, 2, N> Ku;          // z -> K e-hat
+};
+
+// What the checks need of z: V1, dV1/dt, V2, dV2/dt, |z| and the error model's residual.
+struct ZValues {
+  double v1, dv1, v2, dv2, z_norm, residual;
+};
+
+template <int N>
+ZValues Evaluate(const ModelOf<N>& m, const Eigen::Matrix<double, N, 1>& z, const Eigen::Matrix<double, N, 1>& zdot,
+                 const Eigen::Matrix2d& E, const Eigen::Vector2d& a, const Eigen::Vector2d& r) {
+  ZValues v;
+  const Eigen::Matrix<double, N, 1> p1z = m.P1 * z, p2z = m.P2 * z;
+  v.v1 = z.dot(p1z);
+  v.dv1 = 2.0 * p1z.dot(zdot);
+  v.v2 = z.dot(p2z);
+  v.dv2 = 2.0 * p2z.dot(zdot);
+  v.z_norm = z.norm();
+  // The certificate's error model at the actual E = G D - I against the loop's z-dot, relative
+  // to the size of the model's terms.
+  const Eigen::Matrix<double, N, 1> t0 = m.A0 * z, t1 = m.Ba * (E * (m.Ku * z)), t2 = m.Ba * a, t3 = m.Br * r;
+  const double scale = std::max(t0.norm() + t1.norm() + t2.norm() + t3.norm(), zdot.norm());
+  v.residual = scale > 0 ? (zdot - (t0 + t1 + t2 + t3)).norm() / scale : 0.0;
+  return v;
+}
+
 }  // namespace
+
+struct EnvelopeRunChecker::Model {
+  ModelOf<4> sf;  // state feedback: z = e
+  ModelOf<8> ob;  // observer: z = (x-bar, e)
+};
+
+EnvelopeRunChecker::~EnvelopeRunChecker() = default;
+EnvelopeRunChecker::EnvelopeRunChecker(EnvelopeRunChecker&&) noexcept = default;
 
 const char* ToString(EnvelopeCheck c) { return kInfo[static_cast<int>(c)].name; }
 const char* Meaning(EnvelopeCheck c) { return kInfo[static_cast<int>(c)].meaning; }
 EnvelopeCheck EnvelopeCheckFromIndex(int i) { return static_cast<EnvelopeCheck>(i); }
-
-double IntervalRatio(double x, const robot::Interval& iv) {
-  const double mid = 0.5 * (iv.lo + iv.hi), rad = 0.5 * (iv.hi - iv.lo);
-  return Ratio(std::fabs(x - mid), rad);
-}
 
 EnvelopeClaims EnvelopeClaims::From(const design::EnvelopeCertificate& c) {
   if (c.verdict != design::Verdict::kCertified) {
@@ -124,17 +163,18 @@ EnvelopeRunChecker::EnvelopeRunChecker(const EnvelopeClaims& claims, const Eigen
   v2_0_ = z0.dot(claims.ultimate.P * z0);
   const design::internal::ErrorDynamics dyn =
       design::internal::ErrorDynamics::Make(claims.loop, design::Gains{claims.K, claims.L});
-  P1_ = claims.invariant.P;
-  P2_ = claims.ultimate.P;
-  A0_ = dyn.Closed(Eigen::MatrixXd::Zero(claims.n, claims.n));
-  Ba_ = dyn.Ba;
-  Br_ = dyn.Br;
-  Ku_ = dyn.Ku;
-  z_.resize(zn_);
-  zdot_.resize(zn_);
-  p1z_.resize(zn_);
-  p2z_.resize(zn_);
-  model_.resize(zn_);
+  auto model = std::make_unique<Model>();
+  auto fill = [&](auto& m) {
+    m.P1 = claims.invariant.P;
+    m.P2 = claims.ultimate.P;
+    m.A0 = dyn.Closed(Eigen::MatrixXd::Zero(claims.n, claims.n));
+    m.Ba = dyn.Ba;
+    m.Br = dyn.Br;
+    m.Ku = dyn.Ku;
+  };
+  if (zn_ == 8) fill(model->ob);
+  else fill(model->sf);
+  model_ = std::move(model);
   // The cells as a grid: distinct q intervals per joint, and the cell of each pair.
   for (int j = 0; j < 2; ++j) {
     for (const auto& c : claims.cells) {
@@ -174,7 +214,8 @@ void EnvelopeRunChecker::Record(EnvelopeCheck c, double ratio, double t) {
 
 void EnvelopeRunChecker::Observe(const EnvelopeSample& s) {
   const EnvelopeClaims& k = claims_;
-  const bool observer = k.loop == design::EnvelopeLoop::kObserver;
+  const bool observer = zn_ == 8;
+  const double t = s.t;
   const Eigen::Vector4d e = s.x_r - s.x;
   const Eigen::Vector4d xbar = s.x - s.x_hat;
   // The loop's own derivatives: x-dot from the plant (2), x-hat-dot from the observer (33)-(34),
@@ -188,49 +229,52 @@ void EnvelopeRunChecker::Observe(const EnvelopeSample& s) {
     xhatdot(2 * i) = s.x_hat(2 * i + 1) + k.L(i, 0) * qbar;
     xhatdot(2 * i + 1) = k.L(i, 1) * qbar;
   }
+  // a = F + d + G D (qdd_r - f-hat) with D = diag(1/g-hat_i), the clamped g-hat of the law.
+  const Eigen::Vector2d Fd = s.F + s.d;
+  const Eigen::Vector2d dvec = s.g_hat.cwiseInverse();
+  const Eigen::Matrix2d GD = s.G * dvec.asDiagonal();
+  const Eigen::Vector2d a = Fd + GD * (s.qdd_r - s.f_hat);
+  const Eigen::Matrix2d E = GD - Eigen::Matrix2d::Identity();
+  ZValues zv;
   if (observer) {
-    z_ << xbar, e;
-    zdot_ << xdot - xhatdot, xrdot - xdot;
+    Eigen::Matrix<double, 8, 1> z, zdot;
+    z << xbar, e;
+    zdot << xdot - xhatdot, xrdot - xdot;
+    zv = Evaluate<8>(model_->ob, z, zdot, E, a, s.qdd_r);
   } else {
-    z_ = e;
-    zdot_ = xrdot - xdot;
+    zv = Evaluate<4>(model_->sf, e, Eigen::Vector4d(xrdot - xdot), E, a, s.qdd_r);
   }
-  const double t = s.t;
+  v1_ = zv.v1;
+  v2_ = zv.v2;
 
   // The invariant ellipsoid and what it bounds.
-  p1z_.noalias() = P1_ * z_;
-  v1_ = z_.dot(p1z_);
-  const double dv1 = 2.0 * p1z_.dot(zdot_);
-  const double e_norm = e.norm(), u_norm = s.u.norm(), z_norm = z_.norm();
+  const double e_norm = e.norm(), u_norm = s.u.norm();
   Record(EnvelopeCheck::kInvariantSet, v1_, t);
-  Record(EnvelopeCheck::kInvariantError, Ratio(e_norm, k.invariant.e_bound), t);
-  if (observer) Record(EnvelopeCheck::kInvariantState, Ratio(z_norm, k.invariant.z_bound), t);
+  Record(EnvelopeCheck::kInvariantError, R(e_norm, k.invariant.e_bound), t);
+  if (observer) Record(EnvelopeCheck::kInvariantState, R(zv.z_norm, k.invariant.z_bound), t);
   double reach = 0.0;
   for (int i = 0; i < 2; ++i) {
-    reach = std::max(reach, Ratio(std::fabs(e(2 * i)), k.invariant.e_q_reach(i)));
-    reach = std::max(reach, Ratio(std::fabs(e(2 * i + 1)), k.invariant.e_qd_reach(i)));
+    reach = std::max(reach, R(std::fabs(e(2 * i)), k.invariant.e_q_reach(i)));
+    reach = std::max(reach, R(std::fabs(e(2 * i + 1)), k.invariant.e_qd_reach(i)));
   }
   Record(EnvelopeCheck::kInvariantReach, reach, t);
-  Record(EnvelopeCheck::kInvariantInput, Ratio(u_norm, k.invariant.u_bound), t);
+  Record(EnvelopeCheck::kInvariantInput, R(u_norm, k.invariant.u_bound), t);
 
   // The ultimate ellipsoid at the level it guarantees at t.
-  p2z_.noalias() = P2_ * z_;
-  v2_ = z_.dot(p2z_);
-  const double dv2 = 2.0 * p2z_.dot(zdot_);
   level_ = k.UltimateLevel(v2_0_, t);
   const double root = std::sqrt(level_);
   // At t = 0 with V2(z(0)) > 1 the level is V2(z(0)) itself: the ratio is 1 by definition, not
   // an observation, and would hide every later one.
-  if (t > 0 || v2_0_ <= 1.0) Record(EnvelopeCheck::kUltimateSet, Ratio(v2_, level_), t);
-  Record(EnvelopeCheck::kUltimateError, Ratio(e_norm, k.ultimate.e_bound * root), t);
-  Record(EnvelopeCheck::kUltimateInput, Ratio(u_norm, k.ultimate.d_max * (k.q0 + k.f_M + k.ultimate.k_reach * root)), t);
+  if (t > 0 || v2_0_ <= 1.0) Record(EnvelopeCheck::kUltimateSet, R(v2_, level_), t);
+  Record(EnvelopeCheck::kUltimateError, R(e_norm, k.ultimate.e_bound * root), t);
+  Record(EnvelopeCheck::kUltimateInput, R(u_norm, k.ultimate.d_max * (k.q0 + k.f_M + k.ultimate.k_reach * root)), t);
 
   // The envelope.
   const Eigen::Vector2d q(s.x(0), s.x(2)), qd(s.x(1), s.x(3));
   double pos = 0.0, vel = 0.0;
   for (int i = 0; i < 2; ++i) {
     pos = std::max(pos, IntervalRatio(q(i), {k.envelope.q_min(i), k.envelope.q_max(i)}));
-    vel = std::max(vel, Ratio(std::fabs(qd(i)), k.envelope.qd_max(i)));
+    vel = std::max(vel, R(std::fabs(qd(i)), k.envelope.qd_max(i)));
   }
   Record(EnvelopeCheck::kPosition, pos, t);
   Record(EnvelopeCheck::kVelocity, vel, t);
@@ -272,52 +316,28 @@ void EnvelopeRunChecker::Observe(const EnvelopeSample& s) {
     }
     Record(EnvelopeCheck::kPremiseGCell, best, t);
   }
-  const Eigen::Vector2d Fd = s.F + s.d;
-  Record(EnvelopeCheck::kPremiseDrift, Ratio(Fd.norm(), k.drift), t);
-  const Eigen::Vector2d dvec = s.g_hat.cwiseInverse();
-  const Eigen::Matrix2d GD = s.G * dvec.asDiagonal();
-  Record(EnvelopeCheck::kPremiseInputGainNorm, Ratio(SpectralNorm2(GD), k.input_gain_norm), t);
-  Record(EnvelopeCheck::kPremiseReferenceAcceleration, Ratio(s.qdd_r.norm(), k.q0), t);
-  Record(EnvelopeCheck::kPremiseFuzzyEstimate, Ratio(s.f_hat.norm(), k.f_M), t);
-  double gh = 0.0;
-  for (int i = 0; i < 2; ++i)
-    gh = std::max({gh, Ratio(s.g_hat_raw(i), k.g_M(i)), Ratio(k.g_m(i), s.g_hat_raw(i))});
-  Record(EnvelopeCheck::kPremiseGHat, gh, t);
-  const Eigen::Vector2d w = s.qdd_r - s.f_hat;
-  const Eigen::Vector2d a = Fd + GD * w;
+  Record(EnvelopeCheck::kPremiseDrift, R(Fd.norm(), k.drift), t);
+  Record(EnvelopeCheck::kPremiseInputGainNorm, R(SpectralNorm2(GD), k.input_gain_norm), t);
   const double a2 = a.squaredNorm(), r2 = s.qdd_r.squaredNorm();
-  Record(EnvelopeCheck::kPremiseDisturbance, Ratio(std::sqrt(a2), k.a0), t);
+  Record(EnvelopeCheck::kPremiseReferenceAcceleration, R(std::sqrt(r2), k.q0), t);
+  Record(EnvelopeCheck::kPremiseFuzzyEstimate, R(s.f_hat.norm(), k.f_M), t);
+  double gh = 0.0;
+  for (int i = 0; i < 2; ++i) gh = std::max({gh, R(s.g_hat_raw(i), k.g_M(i)), R(k.g_m(i), s.g_hat_raw(i))});
+  Record(EnvelopeCheck::kPremiseGHat, gh, t);
+  Record(EnvelopeCheck::kPremiseDisturbance, R(std::sqrt(a2), k.a0), t);
 
   // The decrease inequalities, pointwise.
   const bool with_r = k.q0 > 0;
   auto forcing = [&](const design::EllipsoidClaim& c) {
     return c.beta_a * a2 / (k.a0 * k.a0) + (with_r ? c.beta_r * r2 / (k.q0 * k.q0) : 0.0);
   };
-  Record(EnvelopeCheck::kInvariantDecrease, Ratio(dv1 + k.invariant.alpha * v1_, forcing(k.invariant)), t);
-  Record(EnvelopeCheck::kUltimateDecrease, Ratio(dv2 + k.ultimate.alpha * v2_, forcing(k.ultimate)), t);
+  Record(EnvelopeCheck::kInvariantDecrease, R(zv.dv1 + k.invariant.alpha * v1_, forcing(k.invariant)), t);
+  Record(EnvelopeCheck::kUltimateDecrease, R(zv.dv2 + k.ultimate.alpha * v2_, forcing(k.ultimate)), t);
 
-  // Diagnostic: the certificate's error model at the actual E = G D - I, against the loop's
-  // z-dot, relative to the size of the model's terms.
-  {
-    const Eigen::Matrix2d E = GD - Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d eku = E * (Ku_ * z_);
-    model_.noalias() = A0_ * z_;
-    double scale = model_.norm();
-    p1z_.noalias() = Ba_ * eku;  // p1z_ is free again: reused as scratch
-    scale += p1z_.norm();
-    model_ += p1z_;
-    p1z_.noalias() = Ba_ * a;
-    scale += p1z_.norm();
-    model_ += p1z_;
-    p1z_.noalias() = Br_ * s.qdd_r;
-    scale += p1z_.norm();
-    model_ += p1z_;
-    scale = std::max(scale, zdot_.norm());
-    const double res = scale > 0 ? (zdot_ - model_).norm() / scale : 0.0;
-    if (!(res <= residual_.worst)) {
-      residual_.worst = res;
-      residual_.time = t;
-    }
+  // Diagnostic: the certificate's error model against the loop.
+  if (!(zv.residual <= residual_.worst)) {
+    residual_.worst = zv.residual;
+    residual_.time = t;
   }
 }
 

@@ -32,6 +32,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
+#include <memory>
 #include <vector>
 
 #include "fzlmi/certify/checks.hpp"
@@ -118,6 +120,8 @@ class EnvelopeRunChecker {
  public:
   /// `z0` is z(0) = (x-bar(0), e(0)) (observer) or e(0).
   EnvelopeRunChecker(const EnvelopeClaims& claims, const Eigen::VectorXd& z0);
+  ~EnvelopeRunChecker();
+  EnvelopeRunChecker(EnvelopeRunChecker&&) noexcept;
 
   void Observe(const EnvelopeSample& s);
   /// The run's worst of each check (index = EnvelopeCheck).
@@ -133,19 +137,13 @@ class EnvelopeRunChecker {
   const ModelResidual& residual() const { return residual_; }
 
  private:
-  // z and the matrices acting on it have at most 8 entries per side (n = 2): fixed-capacity
-  // types, so that a sample allocates nothing.
-  using ZVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
-  using ZMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
-  using ZBy2 = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 8, 2>;
-  using TwoByZ = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 8>;
   void Record(EnvelopeCheck c, double ratio, double t);
   const EnvelopeClaims& claims_;
   int zn_;
-  ZMat P1_, P2_, A0_;  // the ellipsoids; the error model's A_cl(0)
-  ZBy2 Ba_, Br_;       // A_cl(E) z = A_cl(0) z + B_a E (K_u z): B_a is [B; -B] (observer) or -B
-  TwoByZ Ku_;          // z -> K e-hat
-  ZVec z_, zdot_, p1z_, p2z_, model_;
+  // The ellipsoids and the error model in fixed-size types of the loop's z (4 or 8 entries),
+  // so that a sample allocates nothing and runs no general matrix-vector kernel.
+  struct Model;
+  std::unique_ptr<const Model> model_;
   double v2_0_ = 0.0, v1_ = 0.0, v2_ = 0.0, level_ = 1.0;
   // The cells as a product grid (joint 1 slowest) when they are one: the distinct q intervals
   // of each joint, sorted, and the cell of each pair.
@@ -159,6 +157,10 @@ class EnvelopeRunChecker {
 
 /// |x - mid| / radius of [lo, hi] (0 inside at the centre, 1 at an end; a point interval:
 /// 0 at the point, +inf elsewhere).
-double IntervalRatio(double x, const robot::Interval& iv);
+inline double IntervalRatio(double x, const robot::Interval& iv) {
+  const double mid = 0.5 * (iv.lo + iv.hi), rad = 0.5 * (iv.hi - iv.lo), d = x > mid ? x - mid : mid - x;
+  if (rad > 0.0) return d / rad;
+  return d > 0.0 || d != d ? std::numeric_limits<double>::infinity() : 0.0;
+}
 
 }  // namespace fzlmi::certify
