@@ -155,5 +155,25 @@ TEST(EnvelopeVerifier, RefusesAnotherLoopOrNoCertificate) {
   EXPECT_THROW(EnvelopeVerifier(Scenario(), Shipped(), Settings(0, 0.1, 1)), InputError);
 }
 
+// The observer loop (ob_envelope) through the same campaign: the shipped example does not
+// certify with it, so its claims here are made up (huge ellipsoids); what is tested is the
+// plumbing: the observer mode, z = (x-bar, e) of size 8, and the certificate's error model of
+// the observer loop against the simulated loop's own derivatives.
+TEST(EnvelopeVerifier, TheObserverLoopMatchesItsErrorModel) {
+  design::EnvelopeCertificate c = Shipped();
+  c.loop = design::EnvelopeLoop::kObserver;
+  for (auto* e : {&c.invariant, &c.ultimate}) {
+    e->P = 1e-8 * Eigen::MatrixXd::Identity(8, 8);
+    e->z_bound = e->e_bound = 1e4;
+  }
+  const EnvelopeVerifier v(Scenario(), c, Settings(4, 0.3, 1));
+  EXPECT_EQ(v.scenario().simulation.mode, sim::ControlMode::kObserver);
+  EXPECT_EQ(v.claims().z_size(), 8);
+  const EnvelopeCampaignResult r = v.Run({});
+  EXPECT_EQ(r.incomplete_runs, 0);
+  EXPECT_TRUE(r.worst[static_cast<size_t>(EnvelopeCheck::kInvariantState)].checked());
+  EXPECT_LT(r.residual.worst, 1e-12);
+}
+
 }  // namespace
 }  // namespace fzlmi::certify
