@@ -59,7 +59,7 @@ certify::CertificateView CertifyConfigForVerify(const std::string& config_file,
   const io::Config config = io::Config::Load(config_file);
   const io::ConfigNode root = config.Root();
   const design::CertifySetup setup = design::ReadCertifySetup(root, design::CertifyOverrides{});
-  for (const char* other : {"simulation", "design", "verify"}) root.Skip(other);
+  for (const char* other : {"simulation", "design", "verify", "envelope"}) root.Skip(other);
   config.RejectUnknownKeys();
   const design::Certificate cert = design::CertifyAsConfigured(setup);
   *set = std::make_shared<design::LambdaSet>(setup.set);
@@ -254,7 +254,7 @@ int RunVerify(const VerifyFlags& f) {
   certify::VerifySettings settings = certify::ReadVerifySettings(verify_cfg, scenario);
   {
     const io::ConfigNode root = verify_cfg.Root();
-    for (const char* other : {"robot", "fuzzy", "controller", "simulation", "uncertainty_set", "certify", "design"})
+    for (const char* other : {"robot", "fuzzy", "controller", "simulation", "uncertainty_set", "certify", "design", "envelope"})
       root.Skip(other);
     verify_cfg.RejectUnknownKeys();
   }
@@ -280,6 +280,7 @@ int RunVerify(const VerifyFlags& f) {
   }
   if (!f.bounds.empty()) settings.bounds = f.bounds == "printed" ? certify::BoundForms::kPrinted : certify::BoundForms::kCorrected;
   if (!f.diagnostic) {
+    if (certificate_given) certify::ReadCertificateJson(text, f.input);  // a malformed file is bad input first
     std::cerr << "fzlmi verify: " << f.input << ": a scaled-set " << (certificate_given ? "certificate" : "config")
               << " (conditions sf, ob57, obd) describes a plant with a scaled input coupling, not the real robot, so no "
                  "campaign of it can say a certificate of the real loop passed: certify with an envelope condition "
