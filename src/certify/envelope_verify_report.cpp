@@ -446,7 +446,7 @@ void WriteEnvelopeVerifyOutputs(const EnvelopeVerifier& v, const EnvelopeCampaig
   const design::EnvelopeCertificate& cert = v.certificate();
   std::ostringstream md;
   md << "# Verification campaign of an envelope certificate\n\n";
-  md << (r.violated() ? "**VIOLATED**" : "Verdict: **passed**") << ". " << EnvelopeVerifySummary(v, r) << "\n\n";
+  md << "Verdict: " << (r.violated() ? "**" : "") << EnvelopeVerifySummary(v, r) << (r.violated() ? "**" : "") << "\n\n";
   md << "The runs are the real closed loop of `" << in.config_file << "` (" << sim::ToString(v.scenario().simulation.mode)
      << " mode, " << sim::ToString(o.integrator) << " at dt = " << Fmt(o.dt) << " s for " << Fmt(o.t_end)
      << " s), drawn from the certificate's operating envelope only: e(0), x-bar(0), the reference ("

@@ -38,7 +38,7 @@ struct EnvelopeVerifySettings {
   EnvelopeSamplingOptions sampling;
   /// Relative tolerance of every check (ratio > 1 + tolerance: violated).
   double tolerance = 1e-9;
-  double trace_interval = 0.01;  ///< s between points of a replayed run's trace
+  double trace_interval = 1e-3;  ///< s between points of a replayed run's trace (the transients last ms)
   bool IsValid(std::string* why) const;
 };
 
