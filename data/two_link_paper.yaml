@@ -81,6 +81,22 @@ verify:
   uncertainty_cases: [none, tau_d, tau_c, both]
   perturbation: {masses: 0.05, lengths: 0.05, coupling_extremes: true}
 
+# The operating envelope of section 5's tracking test (docs/config.md, envelope): what an
+# envelope certificate would be about. `fzlmi certify data/two_link_paper.yaml --condition
+# ob_envelope` computes every premise over it and says why the paper's controller cannot be
+# certified there (docs/derivation.md, "The envelope certificate").
+envelope:
+  position: {lower: [-2.6, -2.6], upper: [2.6, 2.6]}     # rad: q_r = 2 sin 3t plus the errors
+  velocity: [9.0, 9.0]                                    # rad/s
+  reference:
+    class: bounded
+    position: {lower: [-2.0, -2.0], upper: [2.0, 2.0]}   # 2 sin 3t
+    velocity: [6.0, 6.0]
+    acceleration: [18.0, 18.0]
+  initial:
+    tracking_error: {lower: [-0.5, 4.0, 0.5, 5.0], upper: [-0.5, 4.0, 0.5, 5.0]}     # x_r(0) - x(0) of section 5
+    estimation_error: {lower: [0.0, 2.0, 0.0, 1.0], upper: [0.0, 2.0, 0.0, 1.0]}     # x(0) - x_hat(0) of section 5
+
 # The set of the bounded varying terms zeta1 = Lambda1 K, Lambda1 = H [Theta_g Psi]^-1
 # (paper-notes item 6), read by certify and design. With q1 in [0, pi], q2 = 0 and 9, 3, 3
 # samples it is SPEC's paper:9,3,3 point for point (the arm's coupling depends on q1 - q2).

@@ -147,6 +147,7 @@ int RunDesign(const DesignFlags& flags) {
   design::ReadDesignSection(root["design"], setup.n, &o);
   root.Skip("simulation");
   root.Skip("verify");
+  root.Skip("envelope");
   config.RejectUnknownKeys();
   if (!flags.objective.empty()) o.search.objective = design::ParseDesignObjective(flags.objective);
   if (flags.budget) {

@@ -45,7 +45,7 @@ certify::CertificateView CertifyConfigForVerify(const std::string& config_file,
   const io::Config config = io::Config::Load(config_file);
   const io::ConfigNode root = config.Root();
   const design::CertifySetup setup = design::ReadCertifySetup(root, design::CertifyOverrides{});
-  for (const char* other : {"simulation", "design", "verify"}) root.Skip(other);
+  for (const char* other : {"simulation", "design", "verify", "envelope"}) root.Skip(other);
   config.RejectUnknownKeys();
   const design::Certificate cert = design::CertifyAsConfigured(setup);
   *set = std::make_shared<design::LambdaSet>(setup.set);
@@ -113,7 +113,7 @@ int RunVerify(const VerifyFlags& f) {
   certify::VerifySettings settings = certify::ReadVerifySettings(verify_cfg, scenario);
   {
     const io::ConfigNode root = verify_cfg.Root();
-    for (const char* other : {"robot", "fuzzy", "controller", "simulation", "uncertainty_set", "certify", "design"})
+    for (const char* other : {"robot", "fuzzy", "controller", "simulation", "uncertainty_set", "certify", "design", "envelope"})
       root.Skip(other);
     verify_cfg.RejectUnknownKeys();
   }

@@ -395,6 +395,18 @@ EnclosedPremises EnclosePremises(const OperatingEnvelope& env, const ControllerB
   // |a| = |F + d + G D (qdd_r - f-hat)| <= sup|F + d| + |G D| (q0 + f_M)   (|f-hat| <= |Theta_f| <= f_M).
   p.a0 = AddUp(p.drift.upper, MulUp(p.gd_norm, AddUp(p.q0, ctl.f_M)));
 
+  // What the controller's boxes do to the input-gain error E_ii = g_ii / g-hat_i - 1.
+  for (int i = 0; i < n; ++i) {
+    const robot::Interval g = hull[i][i];
+    std::ostringstream os;
+    os.precision(4);
+    os << "joint " << i + 1 << ": g_" << i + 1 << i + 1 << " ranges over [" << g.lo << ", " << g.hi
+       << "] in the envelope and g-hat_" << i + 1 << " over [" << ctl.g_m(i) << ", " << ctl.g_M(i)
+       << "], so E_" << i + 1 << i + 1 << " = g_ii/g-hat_i - 1 spans [" << g.lo / ctl.g_M(i) - 1 << ", "
+       << g.hi / ctl.g_m(i) - 1 << "]; the narrowest span, [" << std::sqrt(g.lo / g.hi) - 1 << ", "
+       << std::sqrt(g.hi / g.lo) - 1 << "], is reached with g_m,i = g_M,i = " << std::sqrt(g.lo * g.hi);
+    p.findings.push_back(os.str());
+  }
   auto cellname = [](const robot::InputMatrixCell& c) {
     std::ostringstream s;
     s.precision(4);
@@ -767,7 +779,10 @@ Verdict DecideVerdict(const EnvelopeCertificate& c, std::vector<std::string>* re
     }
   if (!c.invariant.verified) {
     if (c.invariant.P.size() == 0) {
-      r.push_back("no invariant ellipsoid: the decrease LMIs with the initial set and the invariance constraints are infeasible for every alpha searched");
+      bool unstable = false;
+      for (const auto& f : c.findings) unstable |= f.find("not stable at vertex") != std::string::npos;
+      r.push_back(unstable ? "no invariant ellipsoid: the error dynamics are not stable at some vertex of the enclosed (G, D) set (findings)"
+                           : "no invariant ellipsoid: the decrease LMIs with the initial set and the invariance constraints have no solution (infeasible or a numerical failure of the solver) at any alpha searched");
     } else {
       os << "the invariant ellipsoid's decrease blocks are not proved negative definite (verified smallest eigenvalue "
          << c.invariant.verified_min_eigenvalue << ")";

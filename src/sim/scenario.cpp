@@ -167,7 +167,7 @@ void CheckInitialParameters(const Scenario& sc, const io::ConfigNode& root) {
 
 Scenario ReadScenario(const io::Config& config) {
   const io::ConfigNode root = config.Root();
-  for (const char* other : {"uncertainty_set", "certify", "design", "verify"}) root.Skip(other);
+  for (const char* other : {"uncertainty_set", "certify", "design", "verify", "envelope"}) root.Skip(other);
   Scenario sc;
   sc.robot = robot::ReadTwoLinkArmOptions(root["robot"]);
   const int n = 2;
