@@ -367,15 +367,22 @@ void JsonString(const std::string& text, std::string* out) {
 
 void Canonical(const YAML::Node& n, std::string* out) {
   if (n.IsMap()) {
-    std::vector<std::pair<std::string, YAML::Node>> kv;
-    for (const auto& e : n) kv.emplace_back(e.first.IsScalar() ? e.first.Scalar() : "?", e.second);
-    std::sort(kv.begin(), kv.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    // Sort indices, never the nodes: assigning a YAML::Node assigns the node it refers to.
+    std::vector<std::string> keys;
+    std::vector<YAML::Node> values;
+    for (const auto& e : n) {
+      keys.push_back(e.first.IsScalar() ? e.first.Scalar() : "?");
+      values.push_back(e.second);
+    }
+    std::vector<size_t> order(keys.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return keys[a] < keys[b]; });
     out->push_back('{');
-    for (size_t i = 0; i < kv.size(); ++i) {
+    for (size_t i = 0; i < order.size(); ++i) {
       if (i) out->push_back(',');
-      JsonString(kv[i].first, out);
+      JsonString(keys[order[i]], out);
       out->push_back(':');
-      Canonical(kv[i].second, out);
+      Canonical(values[order[i]], out);
     }
     out->push_back('}');
   } else if (n.IsSequence()) {

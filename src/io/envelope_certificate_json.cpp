@@ -120,7 +120,7 @@ design::EllipsoidClaim ClaimFromJson(const json& j, const std::string& w, int si
   using namespace internal;
   design::EllipsoidClaim c;
   c.verified = GetBool(j, "verified", w);
-  if (j.at("P").empty()) return c;  // no ellipsoid was found
+  if (GetArray(j, "P", w).empty()) return c;  // no ellipsoid was found
   c.P = GetMatrix(j, "P", w, size, size);
   c.alpha = GetNumber(j, "alpha", w);
   c.beta_a = GetNumber(j, "beta_a", w);
