@@ -105,7 +105,10 @@ int RunCertify(const CertifyFlags& flags) {
             << cert.points << " points, scale " << cert.scale << "): t* = " << cert.margin
             << ", s* = " << cert.scale_margin << "; " << (flags.out + "/certificate.json") << "\n";
   for (const auto& r : cert.reasons) std::cout << "  reason: " << r << "\n";
-  return cert.status == "certified" ? kExitOk : kExitNegative;
+  // Exit 0 only when the condition holds on the configured set itself (scale 1); a scaled
+  // set is a diagnostic of no real plant (exit 1), and neither is a certificate of the real
+  // loop (the envelope conditions are: ob_envelope, sf_envelope).
+  return cert.status == "condition_holds" ? kExitOk : kExitNegative;
 }
 
 std::function<int()> SetupCertify(CLI::App& parent) {

@@ -182,8 +182,8 @@ int RunDesign(const DesignFlags& flags) {
   design::Certificate cert = design::Certify(setup.set, chosen, setup.bounds, co, solver, setup.rechecks, setup.violations);
   cert.approximation_error = setup.approximation;
   const double cert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
-  const bool certified = cert.status == "certified" && cert.scale_margin >= co.scale * (1.0 - 1e-12);
-  if (cert.status == "certified" && !certified)
+  const bool certified = design::ConditionHoldsOnItsSet(cert.status) && cert.scale_margin >= co.scale * (1.0 - 1e-12);
+  if (design::ConditionHoldsOnItsSet(cert.status) && !certified)
     cert.reasons.push_back("s* = " + N(cert.scale_margin) + " is below the asked factor " + N(co.scale));
 
   // design.yaml: the input config with the chosen gains.
@@ -226,7 +226,7 @@ int RunDesign(const DesignFlags& flags) {
   d["history"] = hist;
   d["history_columns"] = {"score", "phase", "status"};
   j["design"] = d;
-  j["status"] = certified ? "certified" : "not_certified";
+  j["status"] = certified ? cert.status : "not_certified";
   j["reasons"] = cert.reasons;
   out.WriteText("certificate.json", j.dump(2) + "\n");
 
@@ -247,11 +247,11 @@ int RunDesign(const DesignFlags& flags) {
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::ostringstream r;
-  r << "# fzlmi design: " << (certified ? "CERTIFIED" : "NOT CERTIFIED") << "\n\n";
+  r << "# fzlmi design (scaled-set condition " << cert.condition << "): " << (certified ? cert.status : std::string("not_certified")) << "\n\n";
   r << "Asked: gains K" << (obs ? ", L" : "") << " maximising " << design::ToString(o.search.objective)
     << " for condition `" << cert.condition << "` over the set " << cert.set << " (mode " << cert.mode
     << "), certified at factor " << N(co.scale) << ". Command: `" << flags.command << "`.\n\n";
-  r << "Verdict: **" << (certified ? "certified" : "not certified") << "**: the chosen gains give s* = **"
+  r << "Verdict: **" << (certified ? cert.status : std::string("not_certified")) << "** (a scaled-set condition: a diagnostic, not a certificate of the real loop): the chosen gains give s* = **"
     << N(cert.scale_margin) << "** (the start gave " << ValueText(start, o.search.objective) << "); t* = "
     << N(cert.margin) << " at factor " << N(co.scale) << ".\n\n";
   r << "Start gains: " << GainsText(setup.gains, obs) << ".\n\n";
@@ -286,12 +286,13 @@ int RunDesign(const DesignFlags& flags) {
   out.WriteText("report.md", r.str());
   out.Commit();
 
-  std::cout << "design: " << (certified ? "certified" : "not_certified") << " (condition " << cert.condition
+  std::cout << "design: " << (certified ? cert.status : std::string("not_certified")) << " (condition " << cert.condition
             << ", objective " << design::ToString(o.search.objective) << ", " << evaluations
             << " evaluations): s* = " << N(cert.scale_margin) << " (start " << ValueText(start, o.search.objective)
             << "); " << flags.out << "/design.yaml\n";
   for (const auto& reason : cert.reasons) std::cout << "  reason: " << reason << "\n";
-  return certified ? kExitOk : kExitNegative;
+  // The same rule as certify's: exit 0 only when the condition holds on the configured set itself.
+  return certified && cert.status == "condition_holds" ? kExitOk : kExitNegative;
 }
 
 std::function<int()> SetupDesign(CLI::App& parent) {

@@ -150,7 +150,7 @@ int RunVerify(const VerifyFlags& f) {
   } else {
     cert = CertifyConfigForVerify(config_file, &settings.certified_set);
     certified_here = true;
-    if (cert.status != "certified") {
+    if (cert.status != "condition_holds" && cert.status != "scaled_diagnostic") {
       std::string why;
       for (const auto& r : cert.reasons) why += (why.empty() ? "" : "; ") + r;
       throw InputError(config_file + ": certification is not possible, so there is nothing to verify (status '" +

@@ -82,7 +82,8 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   const Reader r{name};
   CertificateView c;
   c.status = r.Str(j, "status", "status");
-  if (c.status != "certified" && c.status != "not_certified") r.Fail("status", "must be certified or not_certified");
+  if (c.status != "condition_holds" && c.status != "scaled_diagnostic" && c.status != "not_certified")
+    r.Fail("status", "must be condition_holds, scaled_diagnostic or not_certified (a scaled-set condition is never certified)");
   const json& reasons = r.At(j, "reasons", "reasons");
   if (!reasons.is_array()) r.Fail("reasons", "expected a list");
   for (const auto& s : reasons) {
@@ -99,8 +100,9 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   if (c.scale < 0) r.Fail("scale", "must be >= 0");
   c.margin = r.Num(j, "margin", "margin", true);
   const bool obs = c.observer();
-  c.P = r.Mat(j, "P", "P", c.status != "certified");
-  c.P0 = r.Mat(j, "P0", "P0", !obs || c.status != "certified");
+  const bool holds = c.status == "condition_holds" || c.status == "scaled_diagnostic";
+  c.P = r.Mat(j, "P", "P", !holds);
+  c.P0 = r.Mat(j, "P0", "P0", !obs || !holds);
   c.K = r.Mat(j, "K", "K", false);
   c.L = r.Mat(j, "L", "L", false);
   const json& b = r.At(j, "bounds", "bounds");

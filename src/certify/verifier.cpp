@@ -58,11 +58,11 @@ bool VerifySettings::IsValid(std::string* why) const {
 }
 
 CertifiedClaims ClaimsFromCertificate(const CertificateView& c, BoundForms forms) {
-  if (c.status != "certified") {
+  if (c.status != "condition_holds" && c.status != "scaled_diagnostic") {
     std::string why;
     for (const auto& r : c.reasons) why += (why.empty() ? "" : "; ") + r;
-    throw InputError("the certificate is not certified (status '" + c.status + "'" + (why.empty() ? "" : ": " + why) +
-                     "): there is nothing to verify");
+    throw InputError("the condition does not hold on the certificate's set (status '" + c.status + "'" +
+                     (why.empty() ? "" : ": " + why) + "): there is nothing to verify");
   }
   const auto& b = c.bounds;
   if (!b.available)

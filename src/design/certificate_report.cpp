@@ -44,14 +44,20 @@ std::string Point(const PointReport& p) {
 
 std::string CertificateReport(const Certificate& c, const ReportContext& ctx) {
   std::ostringstream r;
-  const bool ok = c.status == "certified";
-  r << "# fzlmi certify: " << (ok ? "CERTIFIED" : "NOT CERTIFIED") << "\n\n";
+  const bool ok = c.status == "condition_holds" || c.status == "scaled_diagnostic";
+  const char* verdict = c.status == "condition_holds"     ? "the condition holds on the configured set"
+                        : c.status == "scaled_diagnostic" ? "the condition holds on the scaled set (a diagnostic: no real plant)"
+                                                          : "the condition does not hold";
+  r << "# fzlmi certify (scaled-set condition " << c.condition << "): " << c.status << "\n\n";
+  r << "This is a diagnostic of the paper's LMI over a set whose premises the config asserts, not a certificate of the "
+       "real loop: for that, certify with an envelope condition (ob_envelope, sf_envelope; docs/derivation.md, \"The "
+       "envelope certificate\").\n\n";
   r << "Asked: does condition `" << c.condition << "` (" << c.condition_form << ") hold over the set " << c.set
     << " (mode " << c.mode << ", " << c.points << " points) scaled by " << N(c.scale) << ", route " << c.route
     << "? Command: `" << ctx.command << "`.\n\n";
-  r << "Verdict: **" << (ok ? "certified" : "not certified") << "**. Scale margin s* = **" << N(c.scale_margin) << "**"
-    << (c.scale_margin >= 1.0 ? " (>= 1: the whole configured set is certified)"
-                              : " (< 1: only the set shrunk by this factor is certified)")
+  r << "Verdict: **" << c.status << "** (" << verdict << "). Scale margin s* = **" << N(c.scale_margin) << "**"
+    << (c.scale_margin >= 1.0 ? " (>= 1: the condition holds on the whole configured set)"
+                              : " (< 1: it holds only on the set shrunk by this factor)")
     << "; LMI margin t* = " << N(c.margin) << ".\n\n";
   r << "What next: ";
   if (ok) {

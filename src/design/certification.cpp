@@ -88,6 +88,10 @@ Eigen::MatrixXd Assemble(const lmi::SdpBlock& b, const Eigen::VectorXd& x) {
 
 }  // namespace
 
+bool ConditionHoldsOnItsSet(const std::string& status) {
+  return status == "condition_holds" || status == "scaled_diagnostic";
+}
+
 Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs& bounds, const CertifyOptions& o,
                     const MarginSolver& solver, const std::vector<LambdaSet>& rechecks,
                     const std::vector<std::string>& extra_reasons) {
@@ -231,7 +235,11 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
     if (!r.passed) cert.reasons.push_back("re-check on " + r.set + " failed: smallest eigenvalue " + Num(r.min_eigenvalue));
   if (cert.reasons.empty() && cert.scale_margin < o.scale * (1.0 - 1e-9) && o.route == Route::kLyapunov)
     cert.reasons.push_back("scale margin " + Num(cert.scale_margin) + " below the asked scale");
-  cert.status = cert.reasons.empty() ? "certified" : "not_certified";
+  cert.status = !cert.reasons.empty() ? "not_certified" : (o.scale != 1.0 ? "scaled_diagnostic" : "condition_holds");
+  cert.assumptions.push_back(
+      "a scaled-set condition: the set, eps0, omega0 and q0 are the config's, not enclosed over an operating envelope, "
+      "and nothing shows that the loop stays where they hold; it is a diagnostic of the paper's LMI, not a certificate "
+      "of the real loop (conditions ob_envelope, sf_envelope: docs/derivation.md, \"The envelope certificate\")");
   return cert;
 }
 
@@ -455,8 +463,8 @@ Certificate CertificateFromJson(const std::string& text) {
   try {
     Certificate c;
     c.status = GetStr(j, "status");
-    if (c.status != "certified" && c.status != "not_certified")
-      throw InputError("certificate: key 'status' must be certified or not_certified");
+    if (c.status != "condition_holds" && c.status != "scaled_diagnostic" && c.status != "not_certified")
+      throw InputError("certificate: key 'status' must be condition_holds, scaled_diagnostic or not_certified");
     c.reasons = j.at("reasons").get<std::vector<std::string>>();
     c.condition = GetStr(j, "condition");
     ParseCondition(c.condition);

@@ -31,6 +31,8 @@ TEST(ConfigDoc, EveryKeyReadIsDocumented) {
   const std::vector<Case> cases = {
       {"simulate", {"CONFIG", "--t-end", "0.01", "--out", "OUT"}},
       {"certify", {"CONFIG", "--out", "OUT"}},
+      {"certify", {"CONFIG", "--condition", "ob_envelope", "--no-margins", "--out", "OUT"}},
+      {"certify", {"CERTIFIED", "--no-margins", "--out", "OUT"}},
       {"design", {"CONFIG", "--condition", "sf", "--budget", "4", "--no-plots", "--out", "OUT"}},
       {"verify", {"CERT", "--config", "CONFIG", "--runs", "2", "--t-end", "0.05", "--no-plots", "--quiet", "--out", "OUT"}},
       {"design", {"CONFIG", "--grid", "paper:2,2,2", "--budget", "2", "--no-refine", "--no-plots", "--out", "OUT"}},
@@ -49,6 +51,7 @@ TEST(ConfigDoc, EveryKeyReadIsDocumented) {
       args.push_back(a == "OUT" ? (scratch / "out").string()
                      : a == "CONFIG" ? config.string()
                      : a == "CERT"   ? cert.string()
+                     : a == "CERTIFIED" ? (fs::path(FZLMI_SOURCE_DIR) / "data" / "two_link_certified.yaml").string()
                                      : a);
     }
     const CliResult r = RunCli(args);

@@ -35,7 +35,7 @@ TEST(CertificateView, ReadsWhatTheDesignLibraryWrites) {
   const design::Certificate c =
       design::Certify(design::MakeSpecGrid(design::ParseGridSpec("paper:5,2,2")), design::Gains{sc.controller.K, sc.controller.L},
                       b, o, none, {}, {});
-  ASSERT_EQ(c.status, "certified");
+  ASSERT_EQ(c.status, "scaled_diagnostic");
   const CertificateView v = ReadCertificateJson(design::CertificateToJson(c), "x.json");
   EXPECT_EQ(v.status, c.status);
   EXPECT_EQ(v.condition, "sf");

@@ -10,6 +10,7 @@
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/certify/verify_config.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/design/certification.hpp"
 #include "support/paper_certificate.hpp"
 
 namespace fzlmi::certify {
@@ -38,7 +39,7 @@ CertificateView SfCertificate() { return testing::SfCertificate(); }
 
 TEST(Verifier, CorrectStateFeedbackCertificatePasses200Runs) {
   const CertificateView cert = SfCertificate();
-  ASSERT_EQ(cert.status, "certified");
+  ASSERT_EQ(cert.status, "scaled_diagnostic");
   ASSERT_TRUE(cert.bounds.available);
   const CampaignResult r = Campaign(cert, 200, 2);
   EXPECT_EQ(r.runs, 200);
@@ -112,13 +113,13 @@ TEST(Verifier, PrintedConditionWhereItDoesNotHoldIsRefused) {
   // (57) on the paper's grid has t* = 0 (SPEC: "degenerate"): not certified, so refused.
   const CertificateView cert = testing::Fixture("paper_ob57_certificate.json");
   ASSERT_EQ(cert.condition, "ob57");
-  ASSERT_NE(cert.status, "certified");
+  ASSERT_FALSE(design::ConditionHoldsOnItsSet(cert.status));
   const sim::Scenario sc = testing::PaperScenario();
   try {
     Verifier v(sc, cert, FastSettings(sc, 10));
     FAIL() << "expected a refusal";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("not certified"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not hold"), std::string::npos) << e.what();
   }
 }
 
@@ -126,7 +127,7 @@ TEST(Verifier, ObserverCertificateWithTheWrongLyapunovMatricesIsCaught) {
   // An obd certificate whose P0 is replaced by a (57)-style guess keeps its claims: the
   // decrease inequality of the derivation then fails along the runs.
   CertificateView cert = testing::ObdCertificate();
-  ASSERT_EQ(cert.status, "certified");
+  ASSERT_EQ(cert.status, "scaled_diagnostic");
   const CampaignResult good = Campaign(cert, 8, 2);
   EXPECT_FALSE(good.violated());
   // At scale 0.05 the certificate covers only 5 % of the input-gain error Delta, which the

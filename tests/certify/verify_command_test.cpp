@@ -100,8 +100,8 @@ TEST_F(VerifyCommand, BadInputExitsTwoWithOneLineAndNoFiles) {
   };
   // Not certified: refused.
   const nlohmann::json nc = testing::FixtureJson("paper_sf_not_certified.json");
-  ASSERT_NE(nc["status"], "certified");
-  cases.push_back({Args(WriteCertificate(nc, "nc.json"), out), "not certified"});
+  ASSERT_EQ(nc["status"], "not_certified");
+  cases.push_back({Args(WriteCertificate(nc, "nc.json"), out), "does not hold"});
   // A malformed certificate names the key.
   nlohmann::json broken = testing::FixtureJson("paper_sf_certificate.json");
   broken["bounds"].erase("lambda");
@@ -146,7 +146,7 @@ TEST_F(VerifyCommand, AConfigIsCertifiedFirstAsCertifyWould) {
   EXPECT_EQ(jd["certified_here"], true);
   EXPECT_EQ(jd["runs"], 4);
   const auto c = RunCli({"certify", cfg.string(), "--out", (dir_ / "cert").string(), "--no-plots"});
-  ASSERT_EQ(c.status, 0) << c.err;
+  ASSERT_EQ(c.status, 1) << c.err;  // scale 0.25: a scaled-set diagnostic
   const auto two = RunCli(args(dir_ / "cert" / "certificate.json", dir_ / "two", true));
   ASSERT_EQ(two.status, 0) << two.err;
   const auto jt = nlohmann::json::parse(Slurp(dir_ / "two" / "verify.json"));

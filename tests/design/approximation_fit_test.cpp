@@ -262,7 +262,7 @@ TEST(ApproximationFitConfig, FittedSourceSetsTheEpsAxis) {
   EXPECT_TRUE(noted);
   // The record survives certificate.json.
   Certificate c;
-  c.status = "certified";
+  c.status = "condition_holds";
   c.condition = "sf";
   c.approximation_error = s.approximation;
   c.P = c.P0 = c.K = c.L = Eigen::MatrixXd::Identity(2, 2);

@@ -108,7 +108,7 @@ TEST(ClosedForm, OneJointSynthesisWithoutCouplingHasUnboundedScale) {
   BoundInputs b = PaperBounds();
   b.theta_g_elements = 9;
   const Certificate c = Certify(SinglePoint(0.0, 1.0, 1.0), OneJoint(16, 8), b, o, testing::SolveWithCsdp, {}, {});
-  EXPECT_EQ(c.status, "certified");
+  EXPECT_EQ(c.status, "condition_holds");
   EXPECT_GT(c.margin, 0.0);
   EXPECT_DOUBLE_EQ(c.scale_margin, 50.0);
   EXPECT_TRUE(c.bounds.available);

@@ -33,9 +33,10 @@ TEST(CertifyCli, LyapunovRouteWritesCertificateAndReport) {
   EXPECT_EQ(c.condition, "sf");
   EXPECT_EQ(c.route, "lyapunov");
   EXPECT_EQ(c.points, 729);
-  EXPECT_EQ(r.status == 0, c.status == "certified");
+  EXPECT_EQ(r.status == 0, c.status == "condition_holds");
+  EXPECT_NE(c.status, "certified");  // a scaled-set condition never certifies the real loop
   const std::string report = Slurp(dir / "out" / "report.md");
-  EXPECT_EQ(report.rfind("# fzlmi certify: ", 0), 0u);
+  EXPECT_EQ(report.rfind("# fzlmi certify (scaled-set condition sf): ", 0), 0u);
   EXPECT_NE(report.find("Scale margin s*"), std::string::npos);
   EXPECT_NE(report.find("What next"), std::string::npos);
   fs::remove_all(dir);
@@ -152,9 +153,9 @@ TEST(CertifyCli, SynthesisCertifiesASmallSetWithCsdp) {
   const fs::path dir = Scratch("syn");
   const CliResult r = RunCli({"certify", kConfig.string(), "--condition", "sf", "--grid", "paper:2,2,2", "--scale", "0.2",
                               "--out", (dir / "out").string()});
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  ASSERT_EQ(r.status, 1) << r.out << r.err;  // a scaled set: a diagnostic, exit 1
   const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
-  EXPECT_EQ(c.status, "certified");
+  EXPECT_EQ(c.status, "scaled_diagnostic");
   EXPECT_GT(c.margin, 0.0);
   EXPECT_GE(c.scale_margin, 0.2);
   EXPECT_TRUE(c.verification.passed);
@@ -180,7 +181,7 @@ TEST(CertifyCli, EveryOutcomeOfTheBarrierSolverHasItsExitStatus) {
     std::string verdict;
   };
   const std::vector<Case> cases = {
-      {{"--condition", "obd", "--scale", "0.25"}, 0, "certified"},
+      {{"--condition", "obd", "--scale", "0.25"}, 1, "scaled_diagnostic"},
       {{"--condition", "obd", "--scale", "1"}, 1, "not_certified"},
       {{"--condition", "sf", "--scale", "1"}, 1, "not_certified"},
       {{"--condition", "ob57", "--scale", "1"}, 1, "not_certified"},
@@ -195,14 +196,14 @@ TEST(CertifyCli, EveryOutcomeOfTheBarrierSolverHasItsExitStatus) {
     const design::Certificate cert = design::CertificateFromJson(Slurp(out / "certificate.json"));
     EXPECT_EQ(cert.status, c.verdict) << c.flags[1];
     EXPECT_NE(r.out.find("certify: " + c.verdict + " "), std::string::npos) << r.out;
-    if (c.verdict == "certified") {
+    if (c.verdict == "scaled_diagnostic") {
       EXPECT_TRUE(cert.verification.passed);
       EXPECT_GT(cert.verification.min_eigenvalue, 0.0);
       EXPECT_GT(cert.margin, 1e-7);
       EXPECT_GE(cert.scale_margin, 0.25);
     } else {
       EXPECT_FALSE(cert.reasons.empty());
-      EXPECT_EQ(Slurp(out / "report.md").find("# fzlmi certify: NOT CERTIFIED"), 0u);
+      EXPECT_EQ(Slurp(out / "report.md").find("# fzlmi certify (scaled-set condition " + c.flags[1] + "): not_certified"), 0u);
     }
     if (c.flags[1] == "ob57") {
       EXPECT_LE(std::abs(cert.margin), 1e-7) << "ob57 is degenerate: t* = 0";

@@ -45,10 +45,10 @@ nlohmann::json WithoutTimes(nlohmann::json j) {
 TEST(DesignCli, CertifiedDesignRoundTripsThroughCertifyAndSimulate) {
   const fs::path dir = Scratch("ok");
   const CliResult r = RunCli(Small(dir / "out", "0.3"));
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  ASSERT_EQ(r.status, 1) << r.out << r.err;  // the condition holds on the set scaled by 0.3: a diagnostic
   for (const char* f : {"design.yaml", "certificate.json", "report.md"}) EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "certificate.json"));
-  EXPECT_EQ(j.at("status"), "certified");
+  EXPECT_EQ(j.at("status"), "scaled_diagnostic");
   const nlohmann::json& d = j.at("design");
   EXPECT_EQ(d.at("objective"), "scale_margin");
   EXPECT_EQ(d.at("evaluations"), 1 + 6 + d.at("phases")[3].at("evaluations").get<int>());
@@ -57,7 +57,7 @@ TEST(DesignCli, CertifiedDesignRoundTripsThroughCertifyAndSimulate) {
   const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
   EXPECT_GE(c.scale_margin, 0.3);
   const std::string report = Slurp(dir / "out" / "report.md");
-  EXPECT_EQ(report.rfind("# fzlmi design: CERTIFIED", 0), 0u);
+  EXPECT_EQ(report.rfind("# fzlmi design (scaled-set condition sf): scaled_diagnostic", 0), 0u);
   EXPECT_NE(report.find("Chosen gains"), std::string::npos);
   EXPECT_NE(report.find("What next"), std::string::npos);
 
@@ -65,7 +65,7 @@ TEST(DesignCli, CertifiedDesignRoundTripsThroughCertifyAndSimulate) {
   const fs::path yaml = dir / "out" / "design.yaml";
   const CliResult cr = RunCli({"certify", yaml.string(), "--grid", "paper:2,2,2", "--condition", "sf", "--scale", "0.3",
                                "--no-plots", "--out", (dir / "cert").string()});
-  ASSERT_EQ(cr.status, 0) << cr.out << cr.err;
+  ASSERT_EQ(cr.status, 1) << cr.out << cr.err;
   const design::Certificate again = design::CertificateFromJson(Slurp(dir / "cert" / "certificate.json"));
   EXPECT_EQ(again.K, c.K);
   EXPECT_EQ(again.scale_margin, c.scale_margin);
@@ -101,7 +101,7 @@ TEST(DesignCli, MarginAndBoundObjectives) {
     std::vector<std::string> args = Small(dir / objective, "0.3");
     args.insert(args.end(), {"--objective", objective});
     const CliResult r = RunCli(args);
-    ASSERT_EQ(r.status, 0) << objective << ": " << r.out << r.err;
+    ASSERT_EQ(r.status, 1) << objective << ": " << r.out << r.err;  // scale 0.3: a diagnostic
     const nlohmann::json j = nlohmann::json::parse(Slurp(dir / objective / "certificate.json"));
     const nlohmann::json& d = j.at("design");
     EXPECT_EQ(d.at("objective"), objective);
@@ -128,7 +128,7 @@ TEST(DesignCli, NotCertifiedExitsOne) {
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "certificate.json"));
   EXPECT_EQ(j.at("status"), "not_certified");
   EXPECT_FALSE(j.at("reasons").empty());
-  EXPECT_EQ(Slurp(dir / "out" / "report.md").rfind("# fzlmi design: NOT CERTIFIED", 0), 0u);
+  EXPECT_EQ(Slurp(dir / "out" / "report.md").rfind("# fzlmi design (scaled-set condition sf): not_certified", 0), 0u);
   fs::remove_all(dir);
 }
 

@@ -59,7 +59,11 @@ struct RecheckReport {
 };
 
 struct Certificate {
-  std::string status;  ///< "certified" | "not_certified"
+  /// "condition_holds" (the condition holds over the stated set, scale 1), "scaled_diagnostic"
+  /// (it holds over the set scaled by a factor != 1: no real plant) or "not_certified". A
+  /// scaled-set condition rests on premises the config asserts (eps0, omega0, q0): it is never
+  /// "certified"; only the envelope conditions (envelope_certificate.hpp) certify the real loop.
+  std::string status;
   std::vector<std::string> reasons;  ///< why not (or "" when certified)
   std::string condition;       ///< sf | ob57 | obd
   std::string condition_form;  ///< which form ran (printed or derived), in words
@@ -96,6 +100,10 @@ struct Certificate {
   std::vector<double> point_eigenvalues;                 ///< per point of the set (for plots)
   std::vector<double> point_coupling;                    ///< H_12 per point (for plots; n >= 2)
 };
+
+/// True for the statuses whose condition holds on its (possibly scaled) set:
+/// "condition_holds" and "scaled_diagnostic".
+bool ConditionHoldsOnItsSet(const std::string& status);
 
 /// Certifies `set` for `gains`. `rechecks` are further sets (finer grid, random samples)
 /// the certificate is checked on; `extra_reasons` (e.g. violated assumptions) make the

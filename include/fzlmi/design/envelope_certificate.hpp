@@ -153,8 +153,8 @@ struct EnvelopeCertifyOptions {
   /// the smallest stability margin over the vertices (alpha < 2 sigma is necessary), then
   /// refined by golden section.
   double alpha_min = 1e-3, alpha_max = 1e4;
-  int alpha_grid = 8;
-  int alpha_refine = 6;
+  int alpha_grid = 6;
+  int alpha_refine = 4;
   /// Each vertex block is asked to be <= -margin_tolerance * scale_of_block (so that the
   /// rigorous verification has room).
   double lmi_margin = 1e-7;
