@@ -519,6 +519,7 @@ struct ProblemSpec {
   /// from positions by the gains, up to 10^6).
   Eigen::VectorXd T;
   double sigma = 0.0;  ///< smallest stability margin over the vertices
+  Eigen::VectorXd xbar_cap;  ///< observer loop: a cap on each x-bar reach (position, velocity per joint)
 };
 
 /// Powers of two near the size each coordinate of z takes under a unit forcing a: the
@@ -618,6 +619,18 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   } else {
     const Eigen::MatrixXd CeT = dyn.Ce * T.asDiagonal();
     prob.AddLmi(lmi::Block({{obj * In2, CeT}, {CeT.transpose(), P}}) >= 0, "error bound");
+  }
+  // The observer errors are bounded by nothing else (their reach does not enter the claims),
+  // which leaves the problem without a bounded optimal face in those directions: cap each
+  // observer-error reach at the envelope's own scale (x-bar cannot usefully exceed it), which
+  // regularises the problem without touching what is claimed.
+  if (dyn.loop == EnvelopeLoop::kObserver && spec.xbar_cap.size() == 2 * n) {
+    for (int c = 0; c < 2 * n; ++c) {
+      Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(1, N);
+      sel(0, c) = 1.0;
+      const double r2 = spec.xbar_cap(c) * spec.xbar_cap(c) / (T(c) * T(c));
+      prob.AddLmi(lmi::Block({{Eigen::MatrixXd::Constant(1, 1, r2), sel}, {sel.transpose(), P}}) >= 0, "observer reach");
+    }
   }
   prob.Minimise(lmi::AffineExpression(obj));
   lmi::BarrierSolverOptions bo;
@@ -851,6 +864,13 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   spec.max_iterations = o.max_iterations;
   spec.room = c.room;
   spec.T = BalancingScale(dyn);
+  if (o.loop == EnvelopeLoop::kObserver) {
+    spec.xbar_cap.resize(2 * n);
+    for (int i = 0; i < n; ++i) {
+      spec.xbar_cap(2 * i) = envelope.q_max(i) - envelope.q_min(i);
+      spec.xbar_cap(2 * i + 1) = 2.0 * envelope.qd_max(i);
+    }
+  }
   int worst_vertex = -1;
   spec.sigma = StabilityMargin(dyn, vertices, o.scale, &worst_vertex);
   if (!(spec.sigma > 0)) {
