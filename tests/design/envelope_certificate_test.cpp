@@ -301,3 +301,35 @@ TEST(EnvelopeVerdict, TextRoundTrips) {
 
 }  // namespace
 }  // namespace fzlmi::design
+
+namespace fzlmi::design {
+namespace {
+
+// The observer-based controller (37) over the shipped envelope (data/two_link_certified_observer.yaml):
+// certified, its ellipsoids proved, and its claims tighter than the envelope's room. About a minute
+// in Release (the observer's LMIs: blocks of 10, 37 variables, 4,608 vertex blocks).
+TEST(EnvelopeCertify, ObserverLoopCertifiesTheShippedEnvelope) {
+  ControllerBounds c = HighGain();
+  EnvelopeCertifyOptions o = Fast();
+  o.loop = EnvelopeLoop::kObserver;
+  OperatingEnvelope e = SmallEnvelope();
+  e.parameters.m1 = {0.98, 1.02};
+  e.parameters.m2 = {0.98, 1.02};
+  e.parameters.l1 = {0.99, 1.01};
+  e.parameters.l2 = {0.99, 1.01};
+  e.parameters.payload = {0.0, 0.05};
+  for (int i = 0; i < 2; ++i) {
+    e.parameters.viscous[i] = {0.9 * e.parameters.viscous[i].lo, 1.1 * e.parameters.viscous[i].hi};
+    e.parameters.amplitude[i] = {0.9 * e.parameters.amplitude[i].lo, 1.1 * e.parameters.amplitude[i].hi};
+    e.parameters.coulomb[i] = {0.9 * e.parameters.coulomb[i].lo, 1.1 * e.parameters.coulomb[i].hi};
+  }
+  const EnvelopeCertificate cert = CertifyEnvelope(e, c, o);
+  ASSERT_EQ(cert.verdict, Verdict::kCertified) << (cert.reasons.empty() ? "" : cert.reasons.front());
+  EXPECT_EQ(cert.invariant.P.rows(), 8);
+  EXPECT_GT(cert.invariant.verified_min_eigenvalue, 0.0);
+  EXPECT_LT(cert.invariance_ratio, 1.0);
+  EXPECT_GE(cert.invariant.z_bound, cert.invariant.e_bound);  // |z| >= |e|: z holds x-bar too
+}
+
+}  // namespace
+}  // namespace fzlmi::design
