@@ -395,6 +395,18 @@ EnclosedPremises EnclosePremises(const OperatingEnvelope& env, const ControllerB
   // |a| = |F + d + G D (qdd_r - f-hat)| <= sup|F + d| + |G D| (q0 + f_M)   (|f-hat| <= |Theta_f| <= f_M).
   p.a0 = AddUp(p.drift.upper, MulUp(p.gd_norm, AddUp(p.q0, ctl.f_M)));
 
+  // What the controller's boxes do to the input-gain error E_ii = g_ii / g-hat_i - 1.
+  for (int i = 0; i < n; ++i) {
+    const robot::Interval g = hull[i][i];
+    std::ostringstream os;
+    os.precision(4);
+    os << "joint " << i + 1 << ": g_" << i + 1 << i + 1 << " ranges over [" << g.lo << ", " << g.hi
+       << "] in the envelope and g-hat_" << i + 1 << " over [" << ctl.g_m(i) << ", " << ctl.g_M(i)
+       << "], so E_" << i + 1 << i + 1 << " = g_ii/g-hat_i - 1 spans [" << g.lo / ctl.g_M(i) - 1 << ", "
+       << g.hi / ctl.g_m(i) - 1 << "]; the narrowest span, [" << std::sqrt(g.lo / g.hi) - 1 << ", "
+       << std::sqrt(g.hi / g.lo) - 1 << "], is reached with g_m,i = g_M,i = " << std::sqrt(g.lo * g.hi);
+    p.findings.push_back(os.str());
+  }
   auto cellname = [](const robot::InputMatrixCell& c) {
     std::ostringstream s;
     s.precision(4);
@@ -507,6 +519,7 @@ struct ProblemSpec {
   /// from positions by the gains, up to 10^6).
   Eigen::VectorXd T;
   double sigma = 0.0;  ///< smallest stability margin over the vertices
+  Eigen::VectorXd xbar_cap;  ///< observer loop: a cap on each x-bar reach (position, velocity per joint)
 };
 
 /// Powers of two near the size each coordinate of z takes under a unit forcing a: the
@@ -606,6 +619,18 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   } else {
     const Eigen::MatrixXd CeT = dyn.Ce * T.asDiagonal();
     prob.AddLmi(lmi::Block({{obj * In2, CeT}, {CeT.transpose(), P}}) >= 0, "error bound");
+  }
+  // The observer errors are bounded by nothing else (their reach does not enter the claims),
+  // which leaves the problem without a bounded optimal face in those directions: cap each
+  // observer-error reach at the envelope's own scale (x-bar cannot usefully exceed it), which
+  // regularises the problem without touching what is claimed.
+  if (dyn.loop == EnvelopeLoop::kObserver && spec.xbar_cap.size() == 2 * n) {
+    for (int c = 0; c < 2 * n; ++c) {
+      Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(1, N);
+      sel(0, c) = 1.0;
+      const double r2 = spec.xbar_cap(c) * spec.xbar_cap(c) / (T(c) * T(c));
+      prob.AddLmi(lmi::Block({{Eigen::MatrixXd::Constant(1, 1, r2), sel}, {sel.transpose(), P}}) >= 0, "observer reach");
+    }
   }
   prob.Minimise(lmi::AffineExpression(obj));
   lmi::BarrierSolverOptions bo;
@@ -767,7 +792,10 @@ Verdict DecideVerdict(const EnvelopeCertificate& c, std::vector<std::string>* re
     }
   if (!c.invariant.verified) {
     if (c.invariant.P.size() == 0) {
-      r.push_back("no invariant ellipsoid: the decrease LMIs with the initial set and the invariance constraints are infeasible for every alpha searched");
+      bool unstable = false;
+      for (const auto& f : c.findings) unstable |= f.find("not stable at vertex") != std::string::npos;
+      r.push_back(unstable ? "no invariant ellipsoid: the error dynamics are not stable at some vertex of the enclosed (G, D) set (findings)"
+                           : "no invariant ellipsoid: the decrease LMIs with the initial set and the invariance constraints have no solution (infeasible or a numerical failure of the solver) at any alpha searched");
     } else {
       os << "the invariant ellipsoid's decrease blocks are not proved negative definite (verified smallest eigenvalue "
          << c.invariant.verified_min_eigenvalue << ")";
@@ -836,6 +864,13 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   spec.max_iterations = o.max_iterations;
   spec.room = c.room;
   spec.T = BalancingScale(dyn);
+  if (o.loop == EnvelopeLoop::kObserver) {
+    spec.xbar_cap.resize(2 * n);
+    for (int i = 0; i < n; ++i) {
+      spec.xbar_cap(2 * i) = envelope.q_max(i) - envelope.q_min(i);
+      spec.xbar_cap(2 * i + 1) = 2.0 * envelope.qd_max(i);
+    }
+  }
   int worst_vertex = -1;
   spec.sigma = StabilityMargin(dyn, vertices, o.scale, &worst_vertex);
   if (!(spec.sigma > 0)) {
