@@ -637,7 +637,6 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   bo.max_iterations = spec.max_iterations;
   bo.block_generation_max_rounds = 12;
   const lmi::BarrierSolver solver(bo);
-  const auto t0 = std::chrono::steady_clock::now();
   lmi::SdpProblem sdp = std::move(prob).Compile();
   const auto t1 = std::chrono::steady_clock::now();
   if (const char* dump = std::getenv("FZLMI_ENVELOPE_DUMP")) lmi::WriteSdpaFile(sdp, std::string(dump) + "_" + std::to_string(alpha) + ".dat-s");
