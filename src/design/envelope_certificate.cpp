@@ -520,6 +520,10 @@ struct ProblemSpec {
   Eigen::VectorXd T;
   double sigma = 0.0;  ///< smallest stability margin over the vertices
   Eigen::VectorXd xbar_cap;  ///< observer loop: a cap on each x-bar reach (position, velocity per joint)
+  /// A warm start shared by the solves of one certification (issue 16): the decrease blocks
+  /// that carried the dual of the last solve, which seed the next one's block generation.
+  /// Only the first relaxation changes; every answer is still checked on every block.
+  std::vector<int>* warm = nullptr;
 };
 
 /// Powers of two near the size each coordinate of z takes under a unit forcing a: the
@@ -556,6 +560,10 @@ double StabilityMargin(const ErrorDynamics& dyn, const std::vector<EnvelopeVerte
   }
   return m;
 }
+
+/// A decrease block seeds the next solve when its dual trace exceeds this fraction of the
+/// largest (interior-point duals of inactive blocks are O(mu), not zero).
+constexpr double kWarmDualFraction = 1e-4;
 
 AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   const auto tstart = std::chrono::steady_clock::now();
@@ -636,6 +644,7 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   lmi::BarrierSolverOptions bo;
   bo.max_iterations = spec.max_iterations;
   bo.block_generation_max_rounds = 12;
+  if (spec.warm && !spec.warm->empty()) bo.block_generation_seed_blocks = *spec.warm;
   const lmi::BarrierSolver solver(bo);
   lmi::SdpProblem sdp = std::move(prob).Compile();
   const auto t1 = std::chrono::steady_clock::now();
@@ -650,6 +659,18 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
     return out;
   out.ok = true;
   out.objective = obj.Value(r.x);
+  if (spec.warm) {
+    // The decrease blocks (the first ones compiled) whose dual is not negligible: the ones
+    // that bind here, and most likely at a nearby alpha or envelope.
+    const int nv = static_cast<int>(spec.vertices->size());
+    double top = 0.0;
+    for (int b = 0; b < nv; ++b)
+      if (r.dual[std::size_t(b)].size()) top = std::max(top, r.dual[std::size_t(b)].trace());
+    spec.warm->clear();
+    for (int b = 0; b < nv; ++b)
+      if (r.dual[std::size_t(b)].size() && r.dual[std::size_t(b)].trace() > kWarmDualFraction * top)
+        spec.warm->push_back(b);
+  }
   EllipsoidClaim& c = out.claim;
   c.P = Ti.asDiagonal() * P.Value(r.x) * Ti.asDiagonal();  // exact: T holds powers of two
   c.alpha = alpha;
@@ -699,8 +720,11 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
     history->emplace_back(alpha, s.ok ? s.objective : std::numeric_limits<double>::infinity());
     return s;
   };
-  for (int k = 0; k < o.alpha_grid; ++k) {
-    grid[static_cast<size_t>(k)] = std::exp(la + (lb - la) * k / (o.alpha_grid - 1));
+  // From the top down: small alphas are the ones that approach infeasibility (beta_a + beta_r
+  // <= alpha), where interior-point solves are slowest and least reliable, so they come last.
+  for (int k = 0; k < o.alpha_grid; ++k) grid[static_cast<size_t>(k)] = std::exp(la + (lb - la) * k / (o.alpha_grid - 1));
+  int grid_lo = 0;
+  for (int k = o.alpha_grid - 1; k >= 0; --k) {
     AlphaSolve s = eval(grid[static_cast<size_t>(k)]);
     if (s.ok && s.objective < best.objective) {
       best = s;
@@ -709,14 +733,13 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
     }
     // Feasible alphas form an interval: past the first failure after a success, none is.
     if (!s.ok && best_k >= 0) {
-      grid_size = k + 1;
+      grid_lo = k;
       break;
     }
   }
-  grid.resize(static_cast<size_t>(grid_size));
   if (best_k < 0) return best;
   // Golden section on log alpha in the bracket of the best grid point.
-  double a = std::log(grid[static_cast<size_t>(std::max(best_k - 1, 0))]);
+  double a = std::log(grid[static_cast<size_t>(std::max(best_k - 1, grid_lo))]);
   double b = std::log(grid[static_cast<size_t>(std::min(best_k + 1, grid_size - 1))]);
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
@@ -825,7 +848,7 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
                                 const EnvelopeCertifyOptions& o, const EnclosedPremises* reuse,
                                 double fixed_alpha = 0.0, double fixed_alpha_ultimate = 0.0,
                                 const EllipsoidClaim* reuse_ultimate = nullptr,
-                                const EnvelopeCertificate* claimed = nullptr) {
+                                const EnvelopeCertificate* claimed = nullptr, std::vector<int>* warm_start = nullptr) {
   std::string why;
   if (!envelope.IsValid(&why)) throw InputError(why);
   if (!o.IsValid(&why)) throw InputError("certify options: " + why);
@@ -863,6 +886,8 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
   spec.max_iterations = o.max_iterations;
   spec.room = c.room;
   spec.T = BalancingScale(dyn);
+  std::vector<int> warm;
+  spec.warm = warm_start ? warm_start : &warm;
   if (o.loop == EnvelopeLoop::kObserver) {
     spec.xbar_cap.resize(2 * n);
     for (int i = 0; i < n; ++i) {
@@ -984,7 +1009,8 @@ EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const Con
   if (!envelope.IsValid(&why)) throw InputError(why);
   if (!options.IsValid(&why)) throw InputError("certify options: " + why);
   const EnclosedPremises premises = EnclosePremises(envelope, controller, options.enclosure);
-  EnvelopeCertificate c = CertifyOnce(envelope, controller, options, &premises);
+  std::vector<int> warm;
+  EnvelopeCertificate c = CertifyOnce(envelope, controller, options, &premises, 0.0, 0.0, nullptr, nullptr, &warm);
   if (c.scale != 1.0) return c;
   const bool ok = c.verdict == Verdict::kCertified;
   // Physical margins: the largest factor on one envelope quantity that still certifies.
@@ -1002,12 +1028,16 @@ EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const Con
       // The reference box and the initial errors do not enter the premises or the ultimate
       // ellipsoid: only the invariant one is solved again (at the certificate's alpha).
       const bool same_premises = q == "reference" || q == "initial_error";
+      // Each bisection step starts from the base certification's binding blocks (a copy, so
+      // that no step depends on the one before).
+      std::vector<int> seed = warm;
       try {
         if (same_premises)
-          return CertifyOnce(e, controller, o, &premises, c.invariant.alpha, 0.0, &c.ultimate).verdict ==
+          return CertifyOnce(e, controller, o, &premises, c.invariant.alpha, 0.0, &c.ultimate, nullptr, &seed).verdict ==
                  Verdict::kCertified;
         const EnclosedPremises p = EnclosePremises(e, controller, o.enclosure);
-        return CertifyOnce(e, controller, o, &p, c.invariant.alpha, c.ultimate.alpha).verdict == Verdict::kCertified;
+        return CertifyOnce(e, controller, o, &p, c.invariant.alpha, c.ultimate.alpha, nullptr, nullptr, &seed).verdict ==
+               Verdict::kCertified;
       } catch (const NumericalError&) {
         return false;
       }

@@ -358,9 +358,17 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
       }
     }
   }
+  for (int b : o.block_generation_seed_blocks) {
+    if (b < 0 || b >= int(problem.blocks.size())) {
+      throw InputError("BarrierSolver: block_generation_seed_blocks has block " + std::to_string(b) +
+                       ", the problem has " + std::to_string(problem.blocks.size()));
+    }
+  }
   if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin) {
     if (!internal::SolveByBlockGeneration(problem, mode, o, margin_var, &res)) {
       res = internal::SolveWhole(problem, mode, o, margin_var);
+      res.active_block_indices.resize(problem.blocks.size());
+      for (std::size_t b = 0; b < problem.blocks.size(); ++b) res.active_block_indices[b] = int(b);
     }
     res.summary.total_s = Since(t_start);
     return res;

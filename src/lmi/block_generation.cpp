@@ -188,6 +188,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
     const int kg = std::clamp(int(std::llround(double(o.block_generation_initial) * ng / large_total)), 1, ng);
     for (int j = 0; j < kg; ++j) in[g[std::size_t((2 * std::int64_t(j) + 1) * ng / (2 * kg))]] = 1;
   }
+  for (int b : o.block_generation_seed_blocks) in[std::size_t(b)] = 1;  // checked by BarrierSolver::Solve
   const double max_active = o.block_generation_max_fraction * N;
   if (std::count(in.begin(), in.end(), 1) > max_active) return false;
 
@@ -287,6 +288,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
       s = std::move(r.summary);
       s.num_blocks = N;
       s.active_blocks = static_cast<int>(active.size());
+      res.active_block_indices = active;
       s.block_generation_rounds = round;
       s.block_generation_fallback = false;
       report_totals(&s);
@@ -310,6 +312,8 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
   // Fallback: the whole problem.
   BarrierSolverResult& res = *result;
   res = SolveWhole(p, mode, sub_o, margin_var);
+  res.active_block_indices.resize(std::size_t(N));
+  for (int b = 0; b < N; ++b) res.active_block_indices[std::size_t(b)] = b;
   BarrierSolverSummary& s = res.summary;
   accumulate(s);
   s.block_generation_rounds = rounds_done;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -296,6 +297,40 @@ TEST(BlockGeneration, BitwiseTheSameForAnyThreadCount) {
     EXPECT_EQ(rt.summary.active_blocks, r1.summary.active_blocks);
     EXPECT_EQ(std::memcmp(rt.x.data(), r1.x.data(), sizeof(double) * r1.x.size()), 0) << threads;
   }
+}
+
+TEST(BlockGeneration, WarmStartFromTheActiveBlocksOfANearbySolve) {
+  // sf-M solved once; a nearby problem (the grid's scale 0.3 -> 0.31) seeded with the first
+  // answer's active blocks needs fewer relaxations and reaches the same answer as unseeded.
+  auto sp = testing::BuildSf(2, testing::PaperGrid(9, 3, 3, 0.3));
+  const SdpProblem p = sp.problem.Compile();
+  const auto first = BarrierSolver().Solve(p, SolveMode::kMaximiseMargin);
+  ASSERT_EQ(first.summary.status, SolverStatus::kOptimal) << first.summary.FullReport();
+  ASSERT_EQ(int(first.active_block_indices.size()), first.summary.active_blocks);
+  ASSERT_TRUE(std::is_sorted(first.active_block_indices.begin(), first.active_block_indices.end()));
+  auto sq = testing::BuildSf(2, testing::PaperGrid(9, 3, 3, 0.31));
+  const SdpProblem q = sq.problem.Compile();
+  ASSERT_EQ(q.blocks.size(), p.blocks.size());
+  const auto cold = BarrierSolver().Solve(q, SolveMode::kMaximiseMargin);
+  BarrierSolverOptions o;
+  o.block_generation_seed_blocks = first.active_block_indices;
+  const auto warm = BarrierSolver(o).Solve(q, SolveMode::kMaximiseMargin);
+  ASSERT_EQ(cold.summary.status, SolverStatus::kOptimal) << cold.summary.FullReport();
+  ASSERT_EQ(warm.summary.status, SolverStatus::kOptimal) << warm.summary.FullReport();
+  EXPECT_GE(cold.summary.block_generation_rounds, 2);
+  EXPECT_LT(warm.summary.block_generation_rounds, cold.summary.block_generation_rounds);
+  EXPECT_NEAR(warm.summary.margin, cold.summary.margin, 1e-7);
+  EXPECT_LT(warm.summary.margin, first.summary.margin);  // a larger set: a smaller margin
+  ExpectVerifiedOnTheWholeProblem(q, warm, 1e-8);
+  // A seed is an index into the problem's blocks.
+  o.block_generation_seed_blocks = {int(q.blocks.size())};
+  EXPECT_THROW(BarrierSolver(o).Solve(q, SolveMode::kMaximiseMargin), InputError);
+  o.block_generation_seed_blocks = {-1};
+  EXPECT_THROW(BarrierSolver(o).Solve(q, SolveMode::kMaximiseMargin), InputError);
+  // The whole solve reports every block active.
+  const auto whole = BarrierSolver(Whole()).Solve(q, SolveMode::kMaximiseMargin);
+  ASSERT_EQ(whole.active_block_indices.size(), q.blocks.size());
+  EXPECT_EQ(whole.active_block_indices.back(), int(q.blocks.size()) - 1);
 }
 
 TEST(BlockGeneration, OptionsAreValidated) {

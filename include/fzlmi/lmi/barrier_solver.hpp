@@ -144,6 +144,11 @@ struct BarrierSolverOptions {
   /// Blocks of the large groups in the first relaxation (evenly spaced within each group,
   /// in proportion to the group sizes, at least one per group).
   int block_generation_initial = 24;
+  /// A warm start: blocks put in the first relaxation besides the evenly spaced ones, e.g.
+  /// the active blocks (BarrierSolverResult::active_block_indices) of a nearby problem of
+  /// the same layout. Only the starting relaxation changes: the answer is still checked
+  /// against every block. Indices must be in [0, number of blocks); default none.
+  std::vector<int> block_generation_seed_blocks;
   /// Most violated blocks added per round (at most).
   int block_generation_add = 24;
   /// Relaxations solved before the whole problem is solved instead.
@@ -218,6 +223,10 @@ struct BarrierSolverResult {
   /// <F_0, Y> = 1 with <F_i, Y> ~ 0; for kMaxDet / kAnalyticCentre, the barrier's dual
   /// estimate.
   std::vector<Eigen::MatrixXd> dual;
+  /// Block generation: the blocks of the relaxation that gave the answer, in increasing
+  /// order (the warm start of a nearby solve: BarrierSolverOptions::block_generation_seed_blocks);
+  /// every block when the whole problem was solved.
+  std::vector<int> active_block_indices;
 };
 
 class BarrierSolver {
