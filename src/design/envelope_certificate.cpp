@@ -79,6 +79,8 @@ bool EnvelopeCertifyOptions::IsValid(std::string* why) const {
   else if (!(lmi_margin >= 0 && lmi_margin < 0.1)) os << "lmi_margin must be in [0, 0.1)";
   else if (margin_bisections < 0 || margin_bisections > 50) os << "margin_bisections must be in [0, 50]";
   else if (!(margin_max_factor > 1 && std::isfinite(margin_max_factor))) os << "margin_max_factor must be > 1";
+  else if (s_star_bisections < 0 || s_star_bisections > 50) os << "s_star_bisections must be in [0, 50]";
+  else if (!(s_star_max_factor > 1 && s_star_max_factor <= 1e6)) os << "s_star_max_factor must be in (1, 1e6]";
   else if (max_iterations < 1 || max_iterations > 10000) os << "max_iterations must be in [1, 10000]";
   else {
     std::string w;
@@ -163,6 +165,18 @@ Eigen::MatrixXd ErrorDynamics::Closed(const Eigen::MatrixXd& E) const {
   Eigen::MatrixXd A(size, size);
   A << m.A0 + BEK, BK + BEK, -BK - BEK, m.Ac - BEK;
   return A;
+}
+
+std::vector<EnvelopeVertex> ScaledParts(const std::vector<EnvelopeVertex>& vertices, double s_coupling,
+                                        double s_input_gain) {
+  std::vector<EnvelopeVertex> out = vertices;
+  for (EnvelopeVertex& v : out) {
+    const int n = static_cast<int>(v.d.size());
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        v.G(i, j) = i == j ? (1.0 + s_input_gain * (v.G(i, i) * v.d(i) - 1.0)) / v.d(i) : s_coupling * v.G(i, j);
+  }
+  return out;
 }
 
 Eigen::MatrixXd InputGainError(const EnvelopeVertex& v, double scale) {
@@ -644,6 +658,10 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
   lmi::BarrierSolverOptions bo;
   bo.max_iterations = spec.max_iterations;
   bo.block_generation_max_rounds = 12;
+  // A solve that block generation cannot finish is a point of the search that is not found
+  // (the certificate only uses solves it verifies); the whole 4,608-block problem near
+  // infeasibility costs seconds and ends numerical_failure anyway.
+  bo.block_generation_whole_fallback = false;
   if (spec.warm && !spec.warm->empty()) bo.block_generation_seed_blocks = *spec.warm;
   const lmi::BarrierSolver solver(bo);
   lmi::SdpProblem sdp = std::move(prob).Compile();
@@ -840,6 +858,54 @@ Verdict DecideVerdict(const EnvelopeCertificate& c, std::vector<std::string>* re
 
 namespace {
 
+/// The problem data every solve over (envelope, premises) shares: all but the vertex set's
+/// stability margin, the ellipsoid kind and the warm start.
+ProblemSpec BaseSpec(const OperatingEnvelope& envelope, const EnvelopeCertifyOptions& o, double a0, double q0,
+                     const ErrorDynamics& dyn, const std::vector<EnvelopeVertex>& vertices, const Eigen::VectorXd& room) {
+  const int n = envelope.n, N = dyn.size;
+  ProblemSpec spec;
+  spec.dyn = &dyn;
+  spec.vertices = &vertices;
+  spec.scale = o.scale;
+  spec.a0 = a0;
+  spec.q0 = q0;
+  spec.max_iterations = o.max_iterations;
+  spec.room = room;
+  spec.T = BalancingScale(dyn);
+  if (o.loop == EnvelopeLoop::kObserver) {
+    spec.xbar_cap.resize(2 * n);
+    for (int i = 0; i < n; ++i) {
+      spec.xbar_cap(2 * i) = envelope.q_max(i) - envelope.q_min(i);
+      spec.xbar_cap(2 * i + 1) = 2.0 * envelope.qd_max(i);
+    }
+  }
+  spec.z0_lo.resize(N);
+  spec.z0_hi.resize(N);
+  if (o.loop == EnvelopeLoop::kObserver) {
+    spec.z0_lo << envelope.xbar0_min, envelope.e0_min;
+    spec.z0_hi << envelope.xbar0_max, envelope.e0_max;
+  } else {
+    spec.z0_lo = envelope.e0_min;
+    spec.z0_hi = envelope.e0_max;
+  }
+  return spec;
+}
+
+/// Whether the invariant claim (verified) holds: the initial set inside, and every error
+/// coordinate's reach below its room. Returns the invariance ratio in *ratio.
+bool InvarianceHolds(const EllipsoidClaim& claim, const ProblemSpec& spec, const Eigen::VectorXd& room, int n,
+                     bool* contained, double* ratio_out) {
+  *contained = internal::MaxOverBoxVertices(claim.P, spec.z0_lo, spec.z0_hi) <= 1.0;
+  double ratio = 0.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    ratio = std::max(ratio, room(2 * i) > 0 ? claim.e_q_reach(i) / room(2 * i) : inf);
+    ratio = std::max(ratio, room(2 * i + 1) > 0 ? claim.e_qd_reach(i) / room(2 * i + 1) : inf);
+  }
+  *ratio_out = ratio * ratio;
+  return *contained && ratio < 1.0;
+}
+
 /// Certification without margins (the unit the margin bisections repeat).
 /// `fixed_alpha` > 0: no alpha search, one solve per ellipsoid at (fixed_alpha,
 /// fixed_alpha_ultimate) (the margin bisections: a certificate found at a fixed alpha is a
@@ -877,24 +943,9 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
 
   const ErrorDynamics dyn = ErrorDynamics::Make(o.loop, ctl.gains);
   const std::vector<EnvelopeVertex> vertices = internal::VertexSet(prem.cells, prem.d_min, prem.d_max);
-  ProblemSpec spec;
-  spec.dyn = &dyn;
-  spec.vertices = &vertices;
-  spec.scale = o.scale;
-  spec.a0 = prem.a0;
-  spec.q0 = prem.q0;
-  spec.max_iterations = o.max_iterations;
-  spec.room = c.room;
-  spec.T = BalancingScale(dyn);
+  ProblemSpec spec = BaseSpec(envelope, o, prem.a0, prem.q0, dyn, vertices, c.room);
   std::vector<int> warm;
   spec.warm = warm_start ? warm_start : &warm;
-  if (o.loop == EnvelopeLoop::kObserver) {
-    spec.xbar_cap.resize(2 * n);
-    for (int i = 0; i < n; ++i) {
-      spec.xbar_cap(2 * i) = envelope.q_max(i) - envelope.q_min(i);
-      spec.xbar_cap(2 * i + 1) = 2.0 * envelope.qd_max(i);
-    }
-  }
   int worst_vertex = -1;
   spec.sigma = StabilityMargin(dyn, vertices, o.scale, &worst_vertex);
   if (!(spec.sigma > 0)) {
@@ -904,15 +955,6 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     c.findings.push_back(os.str());
   }
   const int N = dyn.size;
-  spec.z0_lo.resize(N);
-  spec.z0_hi.resize(N);
-  if (o.loop == EnvelopeLoop::kObserver) {
-    spec.z0_lo << envelope.xbar0_min, envelope.e0_min;
-    spec.z0_hi << envelope.xbar0_max, envelope.e0_max;
-  } else {
-    spec.z0_lo = envelope.e0_min;
-    spec.z0_hi = envelope.e0_max;
-  }
 
   // The invariant ellipsoid.
   spec.invariant = true;
@@ -943,16 +985,8 @@ EnvelopeCertificate CertifyOnce(const OperatingEnvelope& envelope, const Control
     CompleteClaim(dyn, vertices, o.scale, prem.a0, prem.q0, ctl, &c.invariant);
     if (std::getenv("FZLMI_ENVELOPE_DEBUG"))
       std::fprintf(stderr, "verification %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count());
-    const double v0 = internal::MaxOverBoxVertices(c.invariant.P, spec.z0_lo, spec.z0_hi);
-    c.initial_set_contained = v0 <= 1.0;
-    double ratio = 0.0;
-    const double inf = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      ratio = std::max(ratio, c.room(2 * i) > 0 ? c.invariant.e_q_reach(i) / c.room(2 * i) : inf);
-      ratio = std::max(ratio, c.room(2 * i + 1) > 0 ? c.invariant.e_qd_reach(i) / c.room(2 * i + 1) : inf);
-    }
-    c.invariance_ratio = ratio * ratio;
-    c.invariance_closes = ratio < 1.0;
+    InvarianceHolds(c.invariant, spec, c.room, n, &c.initial_set_contained, &c.invariance_ratio);
+    c.invariance_closes = c.invariance_ratio < 1.0;
   } else {
     c.invariance_ratio = std::numeric_limits<double>::infinity();
   }
@@ -999,6 +1033,37 @@ bool MarginCertifies(const EnvelopeCertificate& base, const std::string& quantit
   } catch (const NumericalError&) {
     return false;
   }
+}
+
+bool UncertaintyScaleHoldsFrom(const EnvelopeCertificate& base, const std::string& part, double factor,
+                               const EnvelopeCertifyOptions& options, std::vector<int>* warm) {
+  if (part != "coupling" && part != "input_gain")
+    throw InputError("s_star: unknown part '" + part + "' (expected coupling or input_gain)");
+  if (!(factor >= 0) || !std::isfinite(factor)) return false;
+  if (base.invariant.P.size() == 0 || !(base.invariant.alpha > 0)) return false;
+  EnvelopeCertifyOptions o = options;
+  o.loop = base.loop;
+  o.scale = 1.0;
+  const ErrorDynamics dyn = ErrorDynamics::Make(base.loop, base.controller.gains);
+  const std::vector<EnvelopeVertex> vertices =
+      ScaledParts(VertexSet(base.cells, base.d_min, base.d_max), part == "coupling" ? factor : 1.0,
+                  part == "input_gain" ? factor : 1.0);
+  ProblemSpec spec = BaseSpec(base.envelope, o, base.a0, base.q0, dyn, vertices, base.room);
+  spec.warm = warm;
+  spec.invariant = true;
+  spec.sigma = StabilityMargin(dyn, vertices, 1.0, nullptr);
+  if (!(spec.sigma > 0) || !(base.invariant.alpha < 2.0 * spec.sigma)) return false;
+  AlphaSolve s = SolveAtAlpha(spec, base.invariant.alpha);
+  if (!s.ok || s.claim.P.rows() != dyn.size) return false;
+  CompleteClaim(dyn, vertices, 1.0, base.a0, base.q0, base.controller, &s.claim);
+  bool contained = false;
+  double ratio = 0.0;
+  return s.claim.verified && InvarianceHolds(s.claim, spec, base.room, base.envelope.n, &contained, &ratio);
+}
+
+bool UncertaintyScaleHolds(const EnvelopeCertificate& base, const std::string& part, double factor,
+                           const EnvelopeCertifyOptions& options) {
+  return UncertaintyScaleHoldsFrom(base, part, factor, options, nullptr);
 }
 
 }  // namespace internal
@@ -1056,6 +1121,38 @@ EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const Con
       m.failing = hi;
     }
     c.margins.push_back(m);
+  }
+  // s*, per part of E (a diagnostic: which part of the model error limits the certificate).
+  const bool inv_holds = c.invariant.verified && c.initial_set_contained && c.invariance_closes;
+  if (options.s_star_bisections > 0 && c.invariant.P.size() > 0) {
+    for (const char* part : kUncertaintyParts) {
+      UncertaintyScale u;
+      u.part = part;
+      auto holds = [&](double f) {
+        ++u.solves;
+        std::vector<int> seed = warm;
+        try {
+          return internal::UncertaintyScaleHoldsFrom(c, part, f, options, &seed);
+        } catch (const NumericalError&) {
+          return false;
+        }
+      };
+      double lo = inv_holds ? 1.0 : 0.0, hi = inv_holds ? options.s_star_max_factor : 1.0;
+      if (inv_holds && holds(hi)) {
+        u.factor = hi;
+        u.failing = 0.0;
+      } else {
+        for (int k = 0; k < options.s_star_bisections; ++k) {
+          // Above 1 the factor is a ratio: bisect its logarithm (3 % steps on [1, 8] after 6).
+          const double mid = lo >= 1.0 ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+          if (holds(mid)) lo = mid;
+          else hi = mid;
+        }
+        u.factor = lo;
+        u.failing = hi;
+      }
+      c.s_star.push_back(u);
+    }
   }
   return c;
 }

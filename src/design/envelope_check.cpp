@@ -189,6 +189,27 @@ EnvelopeCheckResult CheckEnvelopeCertificate(const EnvelopeCertificate& claimed,
       }
     }
   }
+  // The s* diagnostics are claims too: each holds at its factor and fails at its failing one.
+  if (x.invariant.P.size() > 0) {
+    for (const auto& u : claimed.s_star) {
+      std::ostringstream os;
+      if (!(u.factor >= 0 && std::isfinite(u.factor)) || !(u.failing >= 0 && std::isfinite(u.failing))) {
+        claim_problems.push_back("s_star." + u.part + ": malformed entry");
+        continue;
+      }
+      try {
+        if (u.factor > 0 && !internal::UncertaintyScaleHolds(x, u.part, u.factor, setup.options)) {
+          os << "s_star." << u.part << ": the certificate says the invariant ellipsoid holds up to " << u.factor << "; it does not";
+          claim_problems.push_back(os.str());
+        } else if (u.failing > 0 && internal::UncertaintyScaleHolds(x, u.part, u.failing, setup.options)) {
+          os << "s_star." << u.part << ": the certificate says it fails at " << u.failing << "; it holds there";
+          claim_problems.push_back(os.str());
+        }
+      } catch (const InputError& e) {
+        claim_problems.push_back("s_star." + u.part + ": " + e.what());
+      }
+    }
+  }
   r.consistent = claim_problems.empty();
   r.problems.insert(r.problems.end(), claim_problems.begin(), claim_problems.end());
   return r;

@@ -72,4 +72,19 @@ EnvelopeCertificate ReverifyClaims(const EnvelopeCertificate& claimed, const Ope
 bool MarginCertifies(const EnvelopeCertificate& base, const std::string& quantity, double factor,
                      const EnvelopeCertifyOptions& options);
 
+/// The vertex set with the parts of E = G D - I scaled: G'_ij = s_coupling G_ij (i != j),
+/// G'_ii = (1 + s_input_gain (G_ii d_i - 1)) / d_i, so that G' D - I has the coupling times
+/// s_coupling and the diagonal times s_input_gain (the s* diagnostics).
+std::vector<EnvelopeVertex> ScaledParts(const std::vector<EnvelopeVertex>& vertices, double s_coupling,
+                                        double s_input_gain);
+
+/// Whether the invariant ellipsoid of `base` holds with `part` of E scaled by `factor`
+/// (UncertaintyScale): the premises of `base`, its invariant alpha, everything else solved
+/// and verified again.
+bool UncertaintyScaleHolds(const EnvelopeCertificate& base, const std::string& part, double factor,
+                           const EnvelopeCertifyOptions& options);
+/// The same, the first solve's block generation seeded with `warm` (updated).
+bool UncertaintyScaleHoldsFrom(const EnvelopeCertificate& base, const std::string& part, double factor,
+                               const EnvelopeCertifyOptions& options, std::vector<int>* warm);
+
 }  // namespace fzlmi::design::internal

@@ -96,6 +96,11 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
       if (b < 0 || b > 50) bis->Fail("must be in [0, 50]");
       o.margin_bisections = static_cast<int>(b);
     }
+    if (const auto sb = cs->Find("s_star_bisections")) {
+      const long long b = sb->AsInteger();
+      if (b < 0 || b > 50) sb->Fail("must be in [0, 50]");
+      o.s_star_bisections = static_cast<int>(b);
+    }
     // The scaled-set conditions' keys: checked, compared with the envelope, never used.
     cs->Choice("route", {"synthesis", "lyapunov"}, "synthesis");
     cs->Choice("solver", {"barrier", "csdp"}, "barrier");
@@ -119,7 +124,10 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
     if (!std::isfinite(*flags.scale) || *flags.scale < 0) throw InputError("--scale: must be finite and >= 0");
     o.scale = *flags.scale;
   }
-  if (flags.no_margins) o.margin_quantities.clear();
+  if (flags.no_margins) {
+    o.margin_quantities.clear();
+    o.s_star_bisections = 0;
+  }
   std::string why;
   if (!o.IsValid(&why)) throw InputError("certify: " + why);
   return s;

@@ -194,6 +194,10 @@ std::string EnvelopeCertificateToJson(const design::EnvelopeCertificate& c) {
                  {"failing", Number(pm.failing)},
                  {"certifications", pm.certifications}});
   j["margins"] = m;
+  json ss = json::array();
+  for (const auto& u : c.s_star)
+    ss.push_back({{"part", u.part}, {"factor", Number(u.factor)}, {"failing", Number(u.failing)}, {"solves", u.solves}});
+  j["s_star"] = ss;
   j["lmi_solves"] = c.lmi_solves;
   json h = json::array();
   for (const auto& [a, v] : c.alpha_history) h.push_back({Number(a), Number(v)});
@@ -286,6 +290,20 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
     pm.failing = GetNumber(m, "failing", mw);
     pm.certifications = GetInt(m, "certifications", mw);
     c.margins.push_back(pm);
+  }
+  // s* is a diagnostic added after the first certificates: absent means not searched.
+  if (j.contains("s_star")) {
+    for (const auto& u : GetArray(j, "s_star", name)) {
+      const std::string uw = name + ": s_star[]";
+      design::UncertaintyScale us;
+      us.part = GetString(u, "part", uw);
+      if (us.part != "coupling" && us.part != "input_gain")
+        throw InputError(uw + ": part '" + us.part + "' is not coupling or input_gain");
+      us.factor = GetNumber(u, "factor", uw);
+      us.failing = GetNumber(u, "failing", uw);
+      us.solves = GetInt(u, "solves", uw);
+      c.s_star.push_back(us);
+    }
   }
   c.lmi_solves = GetInt(j, "lmi_solves", name);
   return c;

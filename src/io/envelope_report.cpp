@@ -100,6 +100,18 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
         << m.certifications << " |\n";
     r << "\n";
   }
+  if (!c.s_star.empty()) {
+    r << "## s*, per part of the model error (a diagnostic, not part of the verdict)\n\n"
+         "The largest factor on one part of E = G D - I, the other as enclosed, for which the invariant ellipsoid still "
+         "holds at alpha = "
+      << N(c.invariant.alpha)
+      << " (decrease verified, initial set inside, invariance closes; premises fixed). A scaled E is no real plant: "
+         "this says which part of the model error limits the certificate.\n\n| part | holds up to | fails at | solves |\n|---|---|---|---|\n";
+    for (const auto& u : c.s_star)
+      r << "| " << (u.part == "coupling" ? "coupling Lambda (E_ij, i != j)" : "input gain Delta (E_ii = g_ii/g-hat_i - 1)") << " | "
+        << N(u.factor) << " | " << (u.failing > 0 ? N(u.failing) : "not found") << " | " << u.solves << " |\n";
+    r << "\n";
+  }
   if (!ctx.notes.empty()) {
     r << "## Notes\n\n";
     for (const auto& x : ctx.notes) r << "- " << x << "\n";

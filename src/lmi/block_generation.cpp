@@ -240,6 +240,7 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
     s->check_s = check_s;
   };
   std::vector<int> active, left_out;
+  BarrierSolverResult last;
   std::string why_whole;
   int rounds_done = 0;
   for (int round = 1; round <= o.block_generation_max_rounds; ++round) {
@@ -249,7 +250,8 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
     sub.blocks.clear();
     sub.blocks.reserve(active.size());
     for (int b : active) sub.blocks.push_back(p.blocks[b]);
-    BarrierSolverResult r = SolveWhole(sub, mode, sub_o, margin_var, &scaling);
+    last = SolveWhole(sub, mode, sub_o, margin_var, &scaling);
+    BarrierSolverResult& r = last;
     accumulate(r.summary);
     rounds_done = round;
     const SolverStatus st = r.summary.status;
@@ -308,6 +310,36 @@ bool SolveByBlockGeneration(const SdpProblem& p, SolveMode mode, const BarrierSo
     }
     for (std::size_t a = 0; a < add; ++a) in[failing[a].second] = 1;
     if (round == o.block_generation_max_rounds) why_whole = "block_generation_max_rounds reached";
+  }
+  if (!o.block_generation_whole_fallback) {
+    // No answer: the last relaxation's x, padded, under an honest status.
+    BarrierSolverResult& res = *result;
+    res.x = std::move(last.x);
+    res.slack.assign(N, Eigen::MatrixXd());
+    res.dual.assign(N, Eigen::MatrixXd());
+    for (std::size_t j = 0; j < active.size() && j < last.slack.size(); ++j) {
+      res.slack[active[j]] = std::move(last.slack[j]);
+      res.dual[active[j]] = std::move(last.dual[j]);
+    }
+    for (int b : left_out) {
+      const SdpBlock& blk = p.blocks[b];
+      res.slack[b] = ZeroLike(blk);
+      if (res.x.size() == p.num_vars) AssembleBlock(blk, &norms.norm[norms.begin[b]], res.x, 1.0, res.slack[b].data());
+      res.dual[b] = ZeroLike(blk);
+    }
+    res.active_block_indices = active;
+    BarrierSolverSummary& s = res.summary;
+    s = std::move(last.summary);
+    s.status = SolverStatus::kIterationLimit;
+    s.num_blocks = N;
+    s.active_blocks = static_cast<int>(active.size());
+    s.block_generation_rounds = rounds_done;
+    s.block_generation_fallback = false;
+    report_totals(&s);
+    s.message = "block generation stopped (" + why_whole +
+                ") and block_generation_whole_fallback is off: no answer for the whole problem";
+    s.total_s = Since(t_start);
+    return true;
   }
   // Fallback: the whole problem.
   BarrierSolverResult& res = *result;

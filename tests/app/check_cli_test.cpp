@@ -101,6 +101,11 @@ void CheckCli::EveryEditedFieldIsCaught() {
          for (auto& m : j["margins"])
            if (m["quantity"] == "reference") m["factor"] = 3.0;
        }},
+      {"s_star", "s_star.coupling", [](json& j) {
+         for (auto& u : j["s_star"])
+           if (u["part"] == "coupling") u["factor"] = u["failing"].get<double>() * 1.5;
+       }},
+      {"s_star part", "s_star[]", [](json& j) { j["s_star"][0]["part"] = "both"; }, 2},
   };
   for (const auto& e : edits) {
     const CliResult r = CheckEdited(e.edit);

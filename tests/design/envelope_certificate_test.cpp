@@ -104,6 +104,26 @@ TEST(EnvelopeVertices, EveryEndOfEveryCell) {
   }
 }
 
+// The s* diagnostics scale the parts of E = G D - I apart: the coupling (off-diagonal) and
+// the input-gain error (diagonal); (1, 1) is the vertex itself and (0, 0) gives E = 0.
+TEST(EnvelopeVertices, ScaledPartsScaleEachPartOfEApart) {
+  const std::vector<EnvelopeVertex> v = {
+      {(Eigen::Matrix2d() << 1.0, -0.7, -0.7, 2.0).finished(), Eigen::Vector2d(1.0 / 1.1, 0.45)},
+      {(Eigen::Matrix2d() << 0.6, -0.3, -0.3, 1.2).finished(), Eigen::Vector2d(1.05, 0.55)}};
+  for (const auto& [sc, sd] : std::vector<std::pair<double, double>>{{1, 1}, {0, 0}, {2.5, 1}, {1, 0.3}, {0.7, 3}}) {
+    const auto w = internal::ScaledParts(v, sc, sd);
+    ASSERT_EQ(w.size(), v.size());
+    for (size_t k = 0; k < v.size(); ++k) {
+      const Eigen::MatrixXd E = internal::InputGainError(v[k], 1.0), Es = internal::InputGainError(w[k], 1.0);
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j)
+          EXPECT_NEAR(Es(i, j), (i == j ? sd : sc) * E(i, j), 1e-15) << sc << " " << sd << " " << i << j;
+      EXPECT_EQ(w[k].d, v[k].d);
+      EXPECT_EQ(w[k].G(0, 1), w[k].G(1, 0));
+    }
+  }
+}
+
 TEST(EnvelopeRigour, DecreaseBlockRadiusCoversTheDoubleEvaluation) {
   const ErrorDynamics dyn = ErrorDynamics::Make(EnvelopeLoop::kObserver, MakeGains(100, 20, 200, 1e4));
   EnvelopeVertex v{(Eigen::Matrix2d() << 1.0, -0.7, -0.7, 2.0).finished(), Eigen::Vector2d(1.0 / 3, 0.7)};
@@ -207,6 +227,7 @@ EnvelopeCertifyOptions Fast() {
   o.loop = EnvelopeLoop::kStateFeedback;
   o.enclosure.cells_per_joint = 12;
   o.margin_quantities.clear();
+  o.s_star_bisections = 0;
   return o;
 }
 
@@ -228,6 +249,37 @@ TEST(EnvelopeCertify, HighGainStateFeedbackCertifies) {
   const EnvelopeCertificate again = CertifyEnvelope(SmallEnvelope(), HighGain(), Fast());
   EXPECT_EQ(again.invariant.P, c.invariant.P);
   EXPECT_EQ(again.ultimate.e_bound, c.ultimate.e_bound);
+}
+
+// s*, per part (a diagnostic): found by bisection, the factor holds and the failing one
+// does not (checked again through the internal test), and it never changes the verdict.
+TEST(EnvelopeCertify, SStarPerPartIsADiagnostic) {
+  EnvelopeCertifyOptions o = Fast();
+  o.s_star_bisections = 3;
+  const EnvelopeCertificate c = CertifyEnvelope(SmallEnvelope(), HighGain(), o);
+  ASSERT_EQ(c.verdict, Verdict::kCertified);
+  ASSERT_EQ(c.s_star.size(), 2u);
+  EXPECT_EQ(c.s_star[0].part, "coupling");
+  EXPECT_EQ(c.s_star[1].part, "input_gain");
+  for (const auto& u : c.s_star) {
+    EXPECT_GE(u.factor, 1.0) << u.part;  // the certified plant itself holds
+    EXPECT_GT(u.solves, 0);
+    EXPECT_TRUE(internal::UncertaintyScaleHolds(c, u.part, u.factor, o)) << u.part;
+    if (u.failing > 0) {
+      EXPECT_GT(u.failing, u.factor);
+      EXPECT_FALSE(internal::UncertaintyScaleHolds(c, u.part, u.failing, o)) << u.part;
+    } else {
+      EXPECT_EQ(u.factor, o.s_star_max_factor);
+    }
+  }
+  // Far beyond any stable loop, nothing holds; an unknown part is an input error.
+  EXPECT_FALSE(internal::UncertaintyScaleHolds(c, "input_gain", 1e3, o));
+  EXPECT_THROW(internal::UncertaintyScaleHolds(c, "both", 1.0, o), InputError);
+  // Off: no diagnostics, the same certificate.
+  o.s_star_bisections = 0;
+  const EnvelopeCertificate none = CertifyEnvelope(SmallEnvelope(), HighGain(), o);
+  EXPECT_TRUE(none.s_star.empty());
+  EXPECT_EQ(none.invariant.P, c.invariant.P);
 }
 
 TEST(EnvelopeCertify, PaperGainsDoNotCertifyAndSayWhy) {

@@ -109,6 +109,22 @@ struct PhysicalMargin {
   int certifications = 0;
 };
 
+/// A diagnostic, never part of the verdict (a scaled E describes no real plant): the largest
+/// factor s on one part of E = G D - I, the off-diagonal coupling Lambda (E_ij, i != j) or
+/// the diagonal input-gain error Delta (E_ii = g_ii/g-hat_i - 1), the other part as
+/// enclosed, for which the invariant ellipsoid still holds at the certificate's alpha
+/// (decrease blocks verified, initial set inside, invariance closes), the premises fixed.
+/// It says which part of the model error limits the certificate.
+struct UncertaintyScale {
+  std::string part;      ///< "coupling" (Lambda) or "input_gain" (Delta)
+  double factor = 0.0;   ///< largest factor found that holds
+  double failing = 0.0;  ///< smallest factor found that does not (0: none found below the cap)
+  int solves = 0;
+};
+
+/// "coupling" | "input_gain" (UncertaintyScale::part).
+inline constexpr const char* kUncertaintyParts[] = {"coupling", "input_gain"};
+
 struct EnvelopeCertificate {
   Verdict verdict = Verdict::kNotCertified;
   std::vector<std::string> reasons;  ///< every failing item, with its value
@@ -135,6 +151,8 @@ struct EnvelopeCertificate {
   /// velocity per joint, interleaved): what the reaches are compared with.
   Eigen::VectorXd room;
   std::vector<PhysicalMargin> margins;
+  /// s* diagnostics, one per part of E (empty when not searched).
+  std::vector<UncertaintyScale> s_star;
   int lmi_solves = 0;
   std::vector<std::pair<double, double>> alpha_history;  ///< (alpha, objective) per solve
   // Traceability.
@@ -162,6 +180,10 @@ struct EnvelopeCertifyOptions {
   std::vector<std::string> margin_quantities = {"reference", "initial_error", "payload", "velocity"};
   int margin_bisections = 6;
   double margin_max_factor = 4.0;
+  /// The s* diagnostics (UncertaintyScale): bisection steps per part (0: not searched), and
+  /// the largest factor tried.
+  int s_star_bisections = 6;
+  double s_star_max_factor = 8.0;
   int max_iterations = 200;
   bool IsValid(std::string* why) const;
 };

@@ -153,6 +153,11 @@ struct BarrierSolverOptions {
   int block_generation_add = 24;
   /// Relaxations solved before the whole problem is solved instead.
   int block_generation_max_rounds = 25;
+  /// When block generation cannot finish (round limit, relaxation too large), solve the whole
+  /// problem (true), or stop with kIterationLimit and the last relaxation's x, which is not
+  /// an answer (false: for callers that treat a failed solve as "not found", such as a search
+  /// over nearby problems, and would rather not pay for the whole problem).
+  bool block_generation_whole_fallback = true;
   /// When the relaxation would hold more than this fraction of the blocks, the whole problem
   /// is solved instead (block generation no longer pays).
   double block_generation_max_fraction = 0.5;
