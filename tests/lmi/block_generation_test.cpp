@@ -263,6 +263,31 @@ TEST(BlockGeneration, RoundLimitFallsBackToTheWholeProblem) {
   EXPECT_EQ(std::memcmp(none.x.data(), whole.x.data(), sizeof(double) * whole.x.size()), 0);
 }
 
+TEST(BlockGeneration, WithoutTheWholeFallbackARoundLimitIsAnIterationLimit) {
+  auto sp = testing::BuildSf(2, testing::PaperGrid(9, 3, 3, 0.3));
+  const SdpProblem p = sp.problem.Compile();
+  BarrierSolverOptions o;
+  o.block_generation_max_rounds = 1;  // sf-M needs two
+  o.block_generation_whole_fallback = false;
+  const auto gen = BarrierSolver(o).Solve(p, SolveMode::kMaximiseMargin);
+  EXPECT_EQ(gen.summary.status, SolverStatus::kIterationLimit) << gen.summary.FullReport();
+  EXPECT_FALSE(gen.summary.block_generation_fallback);
+  EXPECT_EQ(gen.summary.block_generation_rounds, 1);
+  EXPECT_LT(gen.summary.active_blocks, 731);
+  EXPECT_NE(gen.summary.message.find("whole_fallback is off"), std::string::npos) << gen.summary.message;
+  ASSERT_EQ(gen.slack.size(), p.blocks.size());
+  ASSERT_EQ(gen.dual.size(), p.blocks.size());
+  // The relaxation's x violates some left-out block: it is no answer, and not reported as one.
+  const PrimalVerification pv = VerifyPrimal(p, gen.x);
+  EXPECT_LT(pv.min_bound, 0.0);
+  // With enough rounds the switch changes nothing.
+  o.block_generation_max_rounds = 25;
+  const auto ok = BarrierSolver(o).Solve(p, SolveMode::kMaximiseMargin);
+  const auto dflt = BarrierSolver().Solve(p, SolveMode::kMaximiseMargin);
+  ASSERT_EQ(ok.summary.status, SolverStatus::kOptimal);
+  EXPECT_EQ(std::memcmp(ok.x.data(), dflt.x.data(), sizeof(double) * dflt.x.size()), 0);
+}
+
 TEST(BlockGeneration, NotUsedBelowTheThresholdOrOnSingletonGroups) {
   // sf-S has 82 blocks (< 200).
   auto small = testing::BuildSf(2, testing::PaperGrid(5, 2, 2, 0.3));
