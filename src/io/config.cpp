@@ -1,5 +1,6 @@
 #include "fzlmi/io/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -45,6 +47,32 @@ std::string Shorten(const std::string& s) {
 
 std::string ChildPath(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
+}
+
+// yaml-cpp gives a plain scalar the tag "?" and a quoted one ("1.5", '3') the tag "!".
+constexpr const char* kPlainTag = "?";
+constexpr const char* kQuotedTag = "!";
+
+// How a scalar that is not a plain one is shown in a message: the quoted string "1.5", or
+// a value tagged !!str.
+std::string NotPlain(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  if (tag == kQuotedTag) {
+    // Built piece by piece (see the -Wrestrict note in Choice).
+    std::string s = "the quoted string \"";
+    s += Shorten(n.Scalar());
+    s += "\"";
+    return s;
+  }
+  const std::string core = "tag:yaml.org,2002:";
+  const std::string shown = tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
+  return "a value tagged " + shown;
+}
+
+// A number may be written plain or with an explicit !!float / !!int tag, never quoted.
+bool NumberTagOk(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  return tag == kPlainTag || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
 }
 
 }  // namespace
@@ -137,6 +165,7 @@ void ConfigNode::Skip(const std::string& key) const {
 double ConfigNode::AsNumber() const {
   MarkRead();
   if (!node_->node.IsScalar()) Fail("expected a number");
+  if (!NumberTagOk(node_->node)) Fail("expected a number, got " + NotPlain(node_->node));
   const std::string s = node_->node.Scalar();
   double v = 0.0;
   try {
@@ -151,6 +180,7 @@ double ConfigNode::AsNumber() const {
 long long ConfigNode::AsInteger() const {
   MarkRead();
   if (!node_->node.IsScalar()) Fail("expected an integer");
+  if (!NumberTagOk(node_->node)) Fail("expected an integer, got " + NotPlain(node_->node));
   const std::string s = node_->node.Scalar();
   long long v = 0;
   try {
@@ -164,11 +194,13 @@ long long ConfigNode::AsInteger() const {
 bool ConfigNode::AsBool() const {
   MarkRead();
   if (!node_->node.IsScalar()) Fail("expected true or false");
-  try {
-    return node_->node.as<bool>();
-  } catch (const YAML::Exception&) {
-    Fail("expected true or false, got '" + Shorten(node_->node.Scalar()) + "'");
-  }
+  const YAML::Node& n = node_->node;
+  if (n.Tag() != kPlainTag && n.Tag() != "tag:yaml.org,2002:bool") Fail("expected true or false, got " + NotPlain(n));
+  // Only these two spellings: yaml-cpp would also take yes/no, on/off, y/n and their
+  // capitalised forms (YAML 1.1), which a typo or a country code (NO) can hit by accident.
+  if (n.Scalar() == "true") return true;
+  if (n.Scalar() == "false") return false;
+  Fail("expected true or false, got '" + Shorten(n.Scalar()) + "'");
 }
 
 std::string ConfigNode::AsString() const {
@@ -276,6 +308,34 @@ Eigen::MatrixXd ConfigNode::Matrix(const std::string& key, int rows, int cols) c
 
 Config::Config(std::shared_ptr<internal::ConfigDocument> doc) : doc_(std::move(doc)) {}
 
+namespace {
+
+// Stops the event pass at the start of a second document, with the mark of its '---'.
+struct SecondDocument {
+  YAML::Mark mark;
+};
+
+// An event handler that only watches document starts (no node is built).
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) throw SecondDocument{mark};
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  int documents_ = 0;
+};
+
+}  // namespace
+
 Config Config::Parse(const std::string& text, const std::string& name) {
   auto doc = std::make_shared<internal::ConfigDocument>();
   doc->name = name;
@@ -284,25 +344,57 @@ Config Config::Parse(const std::string& text, const std::string& name) {
   } catch (const YAML::Exception& e) {
     throw InputError(MarkString(name, e.mark) + ": malformed YAML: " + e.msg);
   }
+  // YAML::Load reads the first document only and ignores the rest: a config is exactly one
+  // document, so any second one (even an empty one after a lone '---') is an error at its
+  // '---' line rather than silently dropped settings.
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (parser.HandleNextDocument(counter)) {
+    }
+  } catch (const SecondDocument& second) {
+    throw InputError(MarkString(name, second.mark) +
+                     ": a second YAML document starts here (a config file holds one YAML document)");
+  } catch (const YAML::Exception& e) {
+    throw InputError(MarkString(name, e.mark) + ": malformed YAML: " + e.msg);
+  }
   if (!doc->root.IsMap()) {
     throw InputError(name + ": expected a YAML map of keys at the top level");
   }
-  // Aliases can make a small file expand exponentially ("billion laughs"): bound the
-  // expanded size before any reader walks it.
+  // One walk over the document:
+  // - aliases can make a small file expand exponentially ("billion laughs"): bound the
+  //   expanded size before any reader walks it;
+  // - a key written twice in one map is an error: yaml-cpp keeps both pairs and a reader
+  //   would see only the first, so the second would be silently ignored.
   constexpr long kMaxNodes = 1000000;
   long count = 0;
-  std::function<void(const YAML::Node&)> count_nodes = [&](const YAML::Node& n) {
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                        const std::string& path) {
     if (++count > kMaxNodes) {
       throw InputError(MarkString(name, n.Mark()) + ": config too large (more than " + std::to_string(kMaxNodes) +
                        " values once aliases are expanded)");
     }
     if (n.IsMap()) {
-      for (const auto& kv : n) count_nodes(kv.second);
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& kv : n) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+        const std::string p = ChildPath(path, key);
+        if (kv.first.IsScalar()) {
+          const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+          if (!fresh) {
+            throw InputError(MarkString(name, kv.first.Mark()) + ": key '" + p + "' is written twice (first at line " +
+                             std::to_string(it->second.line + 1) + ")");
+          }
+        }
+        walk(kv.second, p);
+      }
     } else if (n.IsSequence()) {
-      for (const auto& e : n) count_nodes(static_cast<const YAML::Node&>(e));
+      std::size_t i = 0;
+      for (const auto& e : n) walk(static_cast<const YAML::Node&>(e), path + "[" + std::to_string(i++) + "]");
     }
   };
-  count_nodes(doc->root);
+  walk(doc->root, "");
   return Config(doc);
 }
 

@@ -77,5 +77,62 @@ TEST(Config, UnreadableFile) {
   EXPECT_NE(msg.find("cannot read"), std::string::npos) << msg;
 }
 
+// Strictness (issue 15 item 7): a key written twice, a second document, quoted numbers and
+// booleans other than plain true/false are errors with the exact one-line message.
+
+TEST(ConfigStrict, AKeyWrittenTwiceIsAnError) {
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a:\n  b: 1\n  c: 2\n  b: 3\n", "t.yaml"); }),
+            "t.yaml:4:3: key 'a.b' is written twice (first at line 2)");
+  EXPECT_EQ(ErrorOf([] { Config::Parse("x: 1\nx: 1\n", "t.yaml"); }),
+            "t.yaml:2:1: key 'x' is written twice (first at line 1)");
+  // In a map inside a list, and a quoted spelling of the same key.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("l:\n  - {u: 1}\n  - {u: 1, 'u': 2}\n", "t.yaml"); }),
+            "t.yaml:3:12: key 'l[1].u' is written twice (first at line 3)");
+  // The same key in different maps is fine.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: {b: 1}\nc: {b: 2}\nl: [{u: 1}, {u: 2}]\n", "t.yaml"); }), "");
+}
+
+TEST(ConfigStrict, ASecondDocumentIsAnErrorAtItsLine) {
+  const std::string msg = "t.yaml:3:1: a second YAML document starts here (a config file holds one YAML document)";
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n---\nc: 3\n", "t.yaml"); }), msg);
+  // An empty trailing document (a lone '---', or one holding only a comment) is refused too.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n---\n", "t.yaml"); }), msg);
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n---\n# more\n", "t.yaml"); }), msg);
+  // A leading '---' and a closing '...' delimit the one document: accepted.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("---\na: 1\n...\n", "t.yaml").Root().Number("a"); }), "");
+  // What follows is not parsed once a second document starts: still this error, not a syntax one.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n--- [\n", "t.yaml"); }), msg);
+}
+
+TEST(ConfigStrict, AQuotedNumberIsAnError) {
+  const Config c = Config::Parse(
+      "x: \"1.5\"\ny: '3'\nv: [1, \"2\"]\nm: [[1, 2], [3, '4']]\nt: !!str 5\nf: !!float 6\nn: 7\n", "t.yaml");
+  const ConfigNode r = c.Root();
+  EXPECT_EQ(ErrorOf([&] { r.Number("x"); }), "t.yaml:1:4: key 'x': expected a number, got the quoted string \"1.5\"");
+  EXPECT_EQ(ErrorOf([&] { r.Positive("x"); }), "t.yaml:1:4: key 'x': expected a number, got the quoted string \"1.5\"");
+  EXPECT_EQ(ErrorOf([&] { r.Integer("y"); }), "t.yaml:2:4: key 'y': expected an integer, got the quoted string \"3\"");
+  EXPECT_EQ(ErrorOf([&] { r.Vector("v", 2); }), "t.yaml:3:8: key 'v[1]': expected a number, got the quoted string \"2\"");
+  EXPECT_EQ(ErrorOf([&] { r.Matrix("m", 2, 2); }),
+            "t.yaml:4:17: key 'm[1][1]': expected a number, got the quoted string \"4\"");
+  EXPECT_EQ(ErrorOf([&] { r.Number("t"); }), "t.yaml:5:4: key 't': expected a number, got a value tagged !!str");
+  EXPECT_DOUBLE_EQ(r.Number("f"), 6.0);
+  EXPECT_EQ(r.Integer("n"), 7);
+  // Strings may be quoted.
+  EXPECT_EQ(Config::Parse("s: \"rk4\"\n", "t.yaml").Root().Choice("s", {"rk4", "dopri5"}), "rk4");
+}
+
+TEST(ConfigStrict, OnlyPlainTrueAndFalseAreBooleans) {
+  const Config c = Config::Parse("a: true\nb: false\nc: yes\nd: \"true\"\ne: True\nf: off\ng: 1\n", "t.yaml");
+  const ConfigNode r = c.Root();
+  EXPECT_TRUE(r.Bool("a", false));
+  EXPECT_FALSE(r.Bool("b", true));
+  EXPECT_EQ(ErrorOf([&] { r.Bool("c", false); }), "t.yaml:3:4: key 'c': expected true or false, got 'yes'");
+  EXPECT_EQ(ErrorOf([&] { r.Bool("d", false); }),
+            "t.yaml:4:4: key 'd': expected true or false, got the quoted string \"true\"");
+  EXPECT_EQ(ErrorOf([&] { r.Bool("e", false); }), "t.yaml:5:4: key 'e': expected true or false, got 'True'");
+  EXPECT_EQ(ErrorOf([&] { r.Bool("f", false); }), "t.yaml:6:4: key 'f': expected true or false, got 'off'");
+  EXPECT_EQ(ErrorOf([&] { r.Bool("g", false); }), "t.yaml:7:4: key 'g': expected true or false, got '1'");
+}
+
 }  // namespace
 }  // namespace fzlmi::io
