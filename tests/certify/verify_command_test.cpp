@@ -106,9 +106,14 @@ TEST_F(VerifyCommand, BadInputExitsTwoWithOneLineAndNoFiles) {
   nlohmann::json broken = testing::FixtureJson("paper_sf_certificate.json");
   broken["bounds"].erase("lambda");
   cases.push_back({Args(WriteCertificate(broken, "broken.json"), out), "bounds.lambda"});
-  // A typo in the verify section of the config.
+  // A typo in the verify section of the config (written into the config's own section: a
+  // second `verify:` would be a key written twice).
   const fs::path cfg = dir_ / "typo.yaml";
-  std::ofstream(cfg) << Slurp(testing::PaperConfigPath()) << "\nverify:\n  runz: 3\n";
+  std::string typo = Slurp(testing::PaperConfigPath());
+  const auto verify_at = typo.find("\nverify:\n");
+  ASSERT_NE(verify_at, std::string::npos);
+  typo.insert(verify_at + 9, "  runz: 3\n");
+  std::ofstream(cfg) << typo;
   cases.push_back({{"verify", cert.string(), "--config", cfg.string(), "--out", out.string(), "--diagnostic"}, "verify.runz"});
   for (const auto& c : cases) {
     const auto r = RunCli(c.args);
