@@ -131,8 +131,17 @@ int RunSimulate(const SimulateFlags& flags) {
     s.options.integrator = flags.integrator == "dopri5" ? sim::IntegratorKind::kDopri5 : sim::IntegratorKind::kRk4;
   if (flags.t_end) s.options.t_end = *flags.t_end;
   if (flags.dt) s.options.dt = *flags.dt;
-  std::string why;
-  if (!s.options.IsValid(&why)) throw InputError("--t-end/--dt: " + why);
+  std::string why, field;
+  if (!s.options.IsValid(&why, &field) || !s.options.FitsStepBudget(&why, &field)) {
+    // Only flags can make valid config options invalid here: name the flag at fault.
+    const bool t_end_flag = flags.t_end.has_value(), dt_flag = flags.dt.has_value();
+    std::string what = "--t-end/--dt";
+    if (field == "t_end" && t_end_flag) what = "--t-end";
+    else if (field == "dt" && dt_flag) what = "--dt";
+    else if (field == "t_end" && dt_flag) what = "--dt";
+    else if (!t_end_flag && !dt_flag) what = "--integrator";
+    throw InputError(what + ": " + why);
+  }
   sim::BuiltScenario built = sim::BuildScenario(sc);
   if (!flags.no_plots && !io::GnuplotAvailable())
     throw InputError("gnuplot (with the pngcairo terminal) is not available: install gnuplot or pass --no-plots");
@@ -173,7 +182,14 @@ int RunSimulate(const SimulateFlags& flags) {
     std::cout << "outputs in " << flags.out << "/ (trajectory.csv, summary.json"
               << (flags.no_plots ? "" : ", positions.png, velocities.png, torques.png, parameters.png") << ")\n";
   }
-  return summary.termination == sim::Termination::kCompleted ? kExitOk : kExitNegative;
+  if (summary.termination != sim::Termination::kCompleted) {
+    // Not a success: said on standard error even with --quiet (the outputs are written).
+    std::cerr << "fzlmi simulate: the run stopped early at t = " << summary.t_final
+              << " s (termination: " << sim::ToString(summary.termination) << "): " << summary.message
+              << "; outputs in " << flags.out << "/\n";
+    return kExitNegative;
+  }
+  return kExitOk;
 }
 
 std::function<int()> SetupSimulate(CLI::App& parent) {

@@ -159,7 +159,7 @@ EnvelopeVerifier::EnvelopeVerifier(const sim::Scenario& scenario, const design::
   scenario_.simulation.uncertainty = certificate_.envelope.parameters.uncertainty;
   if (settings_.t_end > 0.0) scenario_.simulation.options.t_end = settings_.t_end;
   if (settings_.dt > 0.0) scenario_.simulation.options.dt = settings_.dt;
-  if (!scenario_.simulation.options.IsValid(&why)) throw InputError("verify: simulation options: " + why);
+  if (!scenario_.simulation.options.FitsStepBudget(&why)) throw InputError("verify: simulation options: " + why);
   // Every run must start with theta in the projection's sets: checked on run 0's loop.
   (void)ReplayScenario(0);
 }

@@ -331,7 +331,7 @@ Verifier::Verifier(const sim::Scenario& scenario, const CertificateView& certifi
   scenario_.simulation.mode = observer_ ? sim::ControlMode::kObserver : sim::ControlMode::kState;
   if (settings_.t_end > 0.0) scenario_.simulation.options.t_end = settings_.t_end;
   if (settings_.dt > 0.0) scenario_.simulation.options.dt = settings_.dt;
-  if (!scenario_.simulation.options.IsValid(&why)) throw InputError("verify: simulation options: " + why);
+  if (!scenario_.simulation.options.FitsStepBudget(&why)) throw InputError("verify: simulation options: " + why);
   coupling_scale_ = std::min(1.0, certificate_.scale);
   if (!(coupling_scale_ >= 0.0)) throw InputError("verify: the certificate's scale must be >= 0");
 

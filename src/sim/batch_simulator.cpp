@@ -202,7 +202,7 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
     inertia_from_g[l] = form.inertia_from_g;
   }
   double t = 0.0;
-  auto finish = [&](int l, Termination term, const char* msg, double t_final) {
+  auto finish = [&](int l, Termination term, const std::string& msg, double t_final) {
     SimulationSummary& s = sums[l];
     s.termination = term;
     s.message = msg;
@@ -274,7 +274,7 @@ void RunBatch(Kernel kernel, std::span<ClosedLoop<2>* const> loops, std::span<co
       if (!active[l]) continue;
       FillSample(*sample, l, t, y[l], inertia_from_g[l], &lane_sample[static_cast<std::size_t>(l)]);
       Notify(observers[static_cast<std::size_t>(l)], lane_sample[static_cast<std::size_t>(l)]);
-      if (!advance) finish(l, Termination::kMaxSteps, "max_steps reached", t);
+      if (!advance) finish(l, Termination::kMaxSteps, internal::StepBudgetSpent(opt, t), t);
     }
     if (!advance) break;
     const int diverged = kernel.store(c, work, opt.divergence_limit, y_ptr, restored);

@@ -46,6 +46,7 @@ std::string RunSummaryJson(const Scenario& sc, const ClosedLoop<2>& loop, const 
     j["atol"] = sim.options.atol;
     j["rejected_steps"] = sum.rejected_steps;
   }
+  j["max_steps"] = sim.options.max_steps;
   j["steps"] = sum.steps;
   j["derivative_evaluations"] = sum.derivative_evaluations;
   j["termination"] = ToString(sum.termination);

@@ -61,8 +61,18 @@ SimulationConfig ReadSimulationConfig(const std::optional<io::ConfigNode>& secti
   o.dt_max = s.Positive("dt_max", o.dt_max);
   o.output_dt = s.Positive("output_dt", o.output_dt, /*strict=*/false);
   o.divergence_limit = s.Positive("divergence_limit", o.divergence_limit);
-  std::string why;
-  if (!o.IsValid(&why)) s.Fail(why);
+  o.max_steps = s.Integer("max_steps", o.max_steps);
+  std::string why, field;
+  if (!o.IsValid(&why, &field) || !o.FitsStepBudget(&why, &field)) {
+    // At the key at fault when the config writes it, else at the section naming the key
+    // whose default is at fault.
+    std::vector<std::string> keys = {field};
+    // A step count too large for the budget: t_end, else the step that divides it.
+    if (field == "t_end") keys.insert(keys.end(), {"dt", "dt_max", "output_dt", "max_steps"});
+    for (const std::string& k : keys)
+      if (auto at = s.Find(k)) at->Fail(why);
+    throw InputError(s.Where() + ": key '" + s.path() + "." + field + "' (its default): " + why);
+  }
   if (auto init = s.Find("initial")) {
     if (!init->IsMap()) init->Fail("expected a map with x, x_hat, theta_f, theta_g");
     c.initial.x = ReadVectorOr(*init, "x", x0_default, 2 * n);

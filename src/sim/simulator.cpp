@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "fzlmi/core/error.hpp"
 
@@ -21,20 +23,73 @@ const char* ToString(Termination t) {
   return "unknown";
 }
 
-bool SimulationOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+bool SimulationOptions::IsValid(std::string* why, std::string* field) const {
+  auto fail = [&](const char* f, const std::string& m) {
     if (why) *why = m;
+    if (field) *field = f;
     return false;
   };
-  for (double v : {t_end, dt, rtol, atol, dt_min, dt_max, divergence_limit})
-    if (!std::isfinite(v) || !(v > 0.0)) return fail("t_end, dt, rtol, atol, dt_min, dt_max, divergence_limit must be finite and > 0");
-  if (!std::isfinite(output_dt) || output_dt < 0.0) return fail("output_dt must be >= 0");
-  if (dt > t_end) return fail("dt must not exceed t_end");
-  if (dt_min > dt_max) return fail("dt_min must not exceed dt_max");
-  if (max_steps < 1) return fail("max_steps must be >= 1");
-  if (integrator == IntegratorKind::kRk4 && t_end / dt > 1e12) return fail("t_end / dt is too large");
+  const std::pair<const char*, double> positive[] = {{"t_end", t_end},   {"dt", dt},         {"rtol", rtol},
+                                                     {"atol", atol},     {"dt_min", dt_min}, {"dt_max", dt_max},
+                                                     {"divergence_limit", divergence_limit}};
+  for (const auto& [name, v] : positive)
+    if (!std::isfinite(v) || !(v > 0.0)) return fail(name, std::string(name) + " must be finite and > 0, got " + Num(v));
+  for (const auto& [name, v] : {std::pair<const char*, double>{"rtol", rtol}, {"atol", atol}})
+    if (v < kMinTolerance)
+      return fail(name, std::string(name) + " = " + Num(v) + " is below " + Num(kMinTolerance) +
+                            " (an error estimate that fine is rounding noise; docs/simulation.md)");
+  if (!std::isfinite(output_dt) || output_dt < 0.0) return fail("output_dt", "output_dt must be >= 0");
+  if (dt > t_end) return fail("dt", "dt must not exceed t_end");
+  if (dt_min > dt_max) return fail("dt_min", "dt_min must not exceed dt_max");
+  if (max_steps < 1 || max_steps > kMaxMaxSteps)
+    return fail("max_steps", "max_steps must be in [1, " + Num(static_cast<double>(kMaxMaxSteps)) + "], got " +
+                                 std::to_string(max_steps));
+  // (FitsStepBudget compares the step count with max_steps; this only keeps it a long long.)
+  if (integrator == IntegratorKind::kRk4 && t_end / dt > 1e12)
+    return fail("t_end", "t_end / dt = " + Num(t_end / dt) + " RK4 steps is more than 1e12");
   return true;
 }
+
+bool SimulationOptions::FitsStepBudget(std::string* why, std::string* field) const {
+  if (!IsValid(why, field)) return false;
+  const double budget = static_cast<double>(max_steps);
+  std::ostringstream os;
+  if (integrator == IntegratorKind::kRk4) {
+    const double steps = std::ceil(t_end / dt - 1e-9);
+    if (steps <= budget) return true;
+    os << "t_end / dt = " << t_end << " / " << dt << " = " << steps << " RK4 steps exceeds the step budget max_steps = "
+       << max_steps << " (shorten t_end, lengthen dt or raise max_steps)";
+  } else {
+    const double largest = output_dt > 0.0 ? std::min(dt_max, output_dt) : dt_max;
+    const double steps = std::ceil(t_end / largest - 1e-9);
+    if (steps <= budget) return true;
+    os << "t_end / min(dt_max, output_dt) = " << t_end << " / " << largest << " = " << steps
+       << " dopri5 steps at least exceeds the step budget max_steps = " << max_steps
+       << " (shorten t_end, lengthen dt_max and output_dt, or raise max_steps)";
+  }
+  if (why) *why = os.str();
+  if (field) *field = "t_end";
+  return false;
+}
+
+namespace internal {
+std::string StepBudgetSpent(const SimulationOptions& options, double t) {
+  std::ostringstream os;
+  os << "the step budget max_steps = " << options.max_steps << " (accepted + rejected steps) was spent at t = " << t
+     << " s, before t_end = " << options.t_end << " s";
+  return os.str();
+}
+}  // namespace internal
 
 std::string SimulationSummary::BriefReport() const {
   std::ostringstream os;
@@ -166,6 +221,7 @@ SimulationSummary Simulate(ClosedLoop<N>& sys, const Eigen::VectorXd& y0, const 
     return sum;
   };
   if (Diverged(sys, y, opt.divergence_limit)) return finish(Termination::kDiverged, "the initial state is not finite or beyond the divergence limit");
+  auto budget_spent = [&] { return internal::StepBudgetSpent(opt, t); };
   auto note_restore = [&](double v) {
     if (v > 0.0) {
       ++sum.restorations;
@@ -192,7 +248,7 @@ SimulationSummary Simulate(ClosedLoop<N>& sys, const Eigen::VectorXd& y0, const 
       const double hh = 0.5 * h, h6 = h / 6.0;
       sys.Derivative(t, y, &k1);
       Notify(observers, sys.sample());
-      if (sum.steps + 1 > opt.max_steps) return finish(Termination::kMaxSteps, "max_steps reached");
+      if (sum.steps + 1 > opt.max_steps) return finish(Termination::kMaxSteps, budget_spent());
       Rk4Stage(m, tp, yp, hh, p1);
       sys.Derivative(t + 0.5 * h, tmp, &k2);
       Rk4Stage(m, tp, acc, yp, hh, p2, p1);
@@ -229,7 +285,7 @@ SimulationSummary Simulate(ClosedLoop<N>& sys, const Eigen::VectorXd& y0, const 
       Notify(observers, sys.sample());
       bool accepted = false;
       while (!accepted) {
-        if (sum.steps + sum.rejected_steps + 1 > opt.max_steps) return finish(Termination::kMaxSteps, "max_steps reached");
+        if (sum.steps + sum.rejected_steps + 1 > opt.max_steps) return finish(Termination::kMaxSteps, budget_spent());
         double h = std::min(h_prop, opt.t_end - t);
         bool clipped = h < h_prop;
         bool hit_output = false;
@@ -241,7 +297,16 @@ SimulationSummary Simulate(ClosedLoop<N>& sys, const Eigen::VectorXd& y0, const 
           h = next_out - t;
           clipped = hit_output = true;
         }
-        if (h < opt.dt_min && opt.t_end - t > opt.dt_min) return finish(Termination::kStepSizeTooSmall, "step size below dt_min");
+        // Below dt_min, or so small against t that t + h would not move t (Hairer's 0.1 |h| <=
+        // eps |t| test): a run that cannot advance ends with a status, never a spin.
+        const double h_floor = std::max(opt.dt_min, 10.0 * std::numeric_limits<double>::epsilon() * std::abs(t));
+        if (h < h_floor && opt.t_end - t > h_floor) {
+          std::ostringstream os;
+          os << "dopri5 needed a step of " << h << " s at t = " << t << " s, below the minimum "
+             << (h_floor > opt.dt_min ? "10 eps t = " : "dt_min = ") << h_floor
+             << " s (loosen rtol/atol or lower dt_min)";
+          return finish(Termination::kStepSizeTooSmall, os.str());
+        }
         tmp = y + h * (a21 * k1);
         sys.Derivative(t + h / 5, tmp, &k2);
         tmp = y + h * (a31 * k1 + a32 * k2);

@@ -88,6 +88,13 @@ std::vector<Mutation> ConfigMutations() {
       {"missing_controller", "controller:", "controler:", "controller"},
       {"malformed_yaml", "masses: [1.0, 1.0]", "masses: [1.0, 1.0", ":[0-9]+:[0-9]+: "},
       {"truncated", "simulation:", "simulation:\n  t_end: [", ":[0-9]+:[0-9]+: "},
+      // Strict reading (issue 15 item 7).
+      {"duplicate_key", "gravity: 9.81", "gravity: 9.81\n  gravity: 9.81",
+       ":11:3: key 'robot\\.gravity' is written twice \\(first at line 10\\)"},
+      {"quoted_number", "gravity: 9.81", "gravity: \"9.81\"",
+       ":10:12: key 'robot\\.gravity': expected a number, got the quoted string \"9\\.81\""},
+      {"second_document", "robot:", "robot:\n  masses: [1.0, 1.0]\n---\nrobot:",
+       ":7:1: a second YAML document starts here"},
   };
 }
 
@@ -187,6 +194,47 @@ TEST(BadInput, SdpSolveMalformedFiles) {
     std::ofstream(f, std::ios::binary) << text;
     ExpectBadInput({"sdp", "solve", f.string()}, name + "\\.dat-s(:[0-9]+:[0-9]+)?: ", Scratch() / "none");
   }
+}
+
+// Strict reading through the CLI (issue 15 item 7): the exact line, exit 2, and the output
+// folder is never created.
+TEST(BadInput, StrictReadingGivesOneExactLineAndNoOutputFolder) {
+  if (!HasSubcommand("simulate") || !fs::exists(PaperConfig())) GTEST_SKIP();
+  struct Case {
+    std::string name, from, to, line;  // `line` after "fzlmi: error: CONFIG"
+  };
+  const std::vector<Case> cases = {
+      {"strict_duplicate", "gravity: 9.81", "gravity: 9.81\n  gravity: 9.81",
+       ":11:3: key 'robot.gravity' is written twice (first at line 10)"},
+      {"strict_quoted", "gravity: 9.81", "gravity: '9.81'",
+       ":10:12: key 'robot.gravity': expected a number, got the quoted string \"9.81\""},
+      {"strict_second_document", "robot:", "robot:\n  masses: [1.0, 1.0]\n---\nrobot:",
+       ":7:1: a second YAML document starts here (a config file holds one YAML document)"},
+      {"strict_budget", "  t_end: 20.0 ", "  t_end: 2000.0 ",
+       ":53:10: key 'simulation.t_end': t_end / dt = 2000 / 0.0001 = 2e+07 RK4 steps exceeds the step budget "
+       "max_steps = 10000000 (shorten t_end, lengthen dt or raise max_steps)"},
+      {"strict_rtol", "  integrator: rk4 ", "  rtol: 1.0e-14\n  integrator: rk4 ",
+       ":55:9: key 'simulation.rtol': rtol = 1e-14 is below 1e-13 (an error estimate that fine is rounding noise; "
+       "docs/simulation.md)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path config = Mutated(c.name, c.from, c.to);
+    const fs::path out = Scratch() / ("out_" + c.name);
+    const CliResult r = RunCli({"simulate", config.string(), "--no-plots", "--out", out.string()});
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err, "fzlmi: error: " + config.string() + c.line + "\n");
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // A flag that breaks the budget is named.
+  const fs::path out = Scratch() / "out_strict_flag";
+  const CliResult r = RunCli({"simulate", PaperConfig().string(), "--t-end", "5000", "--out", out.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err,
+            "fzlmi: error: --t-end: t_end / dt = 5000 / 0.0001 = 5e+07 RK4 steps exceeds the step budget max_steps = "
+            "10000000 (shorten t_end, lengthen dt or raise max_steps)\n");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -136,5 +136,33 @@ TEST(Scenario, TrackingPhaseIsReadAndShiftsTheSine) {
             std::string::npos);
 }
 
+// Simulation options are checked at the key that sets them (issue 15 item 7).
+TEST(Scenario, SimulationLimitsAreReportedAtTheirKey) {
+  EXPECT_EQ(ErrorOf(Paper({{"  integrator: rk4 ", "  rtol: 1.0e-20\n  integrator: rk4 "}})),
+            "sc.yaml:55:9: key 'simulation.rtol': rtol = 1e-20 is below 1e-13 (an error estimate that fine is rounding "
+            "noise; docs/simulation.md)");
+  EXPECT_EQ(ErrorOf(Paper({{"  t_end: 20.0 ", "  t_end: 2000.0 "}})),
+            "sc.yaml:53:10: key 'simulation.t_end': t_end / dt = 2000 / 0.0001 = 2e+07 RK4 steps exceeds the step "
+            "budget max_steps = 10000000 (shorten t_end, lengthen dt or raise max_steps)");
+  // A larger budget makes the same run valid; a budget outside [1, 1e9] or written as a
+  // string is refused at max_steps.
+  EXPECT_EQ(ErrorOf(Paper({{"  t_end: 20.0 ", "  t_end: 2000.0\n  max_steps: 20000000 "}})), "");
+  EXPECT_EQ(ErrorOf(Paper({{"  t_end: 20.0 ", "  t_end: 20.0\n  max_steps: 0 "}})),
+            "sc.yaml:54:14: key 'simulation.max_steps': max_steps must be in [1, 1e+09], got 0");
+  EXPECT_EQ(ErrorOf(Paper({{"  t_end: 20.0 ", "  t_end: 20.0\n  max_steps: \"1000000\" "}})),
+            "sc.yaml:54:14: key 'simulation.max_steps': expected an integer, got the quoted string \"1000000\"");
+  // A budget below the run's step count: reported at t_end, which the config writes.
+  EXPECT_EQ(ErrorOf(Paper({{"  t_end: 20.0 ", "  t_end: 20.0\n  max_steps: 1000 "}})).rfind("sc.yaml:53:10: key "
+                                                                                           "'simulation.t_end': t_end / dt",
+                                                                                           0),
+            0u);
+  // dopri5: at least t_end / min(dt_max, output_dt) steps.
+  EXPECT_EQ(ErrorOf(Paper({{"  integrator: rk4 ", "  integrator: dopri5 "}, {"  t_end: 20.0 ", "  t_end: 2.0e5 "}}))
+                .rfind("sc.yaml:53:10: key 'simulation.t_end': t_end / min(dt_max, output_dt) = 200000 / 0.01 = 2e+07 "
+                       "dopri5 steps at least exceeds",
+                       0),
+            0u);
+}
+
 }  // namespace
 }  // namespace fzlmi::sim

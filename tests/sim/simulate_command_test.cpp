@@ -223,4 +223,41 @@ TEST(SimulateCommand, BadInputExitsTwoWithOneLineAndWritesNothing) {
   }
 }
 
+// A run that spends its step budget ends with a status (issue 15 item 7): exit 1, one line
+// on standard error (even with --quiet), the outputs written, summary.json says why.
+TEST(SimulateCommand, ARunThatSpendsItsStepBudgetStopsWithAStatus) {
+  // 0.5 s at output_dt = 0.01 fits 50 steps up front; regulation under tau_d needs more.
+  fs::path cfg = Variant("budget", "  t_end: 20.0 ", "  t_end: 0.5 ");
+  {
+    std::string text = ReadFile(cfg);
+    const auto at = text.find("  integrator: rk4 ");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 18, "  integrator: dopri5\n  max_steps: 50\n ");
+    std::ofstream(cfg) << text;
+  }
+  const fs::path out = Scratch("out-budget");
+  const Result r = RunCli(cfg.string() + " --no-plots --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  const auto j = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(j["termination"], "max_steps");
+  EXPECT_EQ(j["max_steps"], 50);
+  EXPECT_EQ(j["steps"].get<long long>() + j["rejected_steps"].get<long long>(), 50);
+  std::ostringstream t;
+  t << j["t_final"].get<double>();
+  EXPECT_EQ(r.err, "fzlmi simulate: the run stopped early at t = " + t.str() +
+                       " s (termination: max_steps): the step budget max_steps = 50 (accepted + rejected steps) was "
+                       "spent at t = " + t.str() + " s, before t_end = 0.5 s; outputs in " + out.string() + "/\n");
+  fs::remove_all(out);
+  // One step fewer than the output grid needs: refused up front, nothing written.
+  const Result up_front = RunCli(cfg.string() + " --t-end 0.51 --no-plots --out " + out.string());
+  EXPECT_EQ(up_front.status, 2) << up_front.err;
+  EXPECT_NE(up_front.err.find("--t-end: t_end / min(dt_max, output_dt) = 0.51 / 0.01 = 51 dopri5 steps at least"),
+            std::string::npos)
+      << up_front.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(cfg);
+}
+
 }  // namespace
