@@ -216,7 +216,11 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
     if (m < cert.worst_point.min_eigenvalue) cert.worst_point = rr.worst;
   }
 
-  cert.bounds = ComputeUltimateBounds(c, set, lm, v.P, P0u, o.scale, bounds);
+  // The bound inputs (mu, Lambda0, Delta0) over every point the certificate looked at: the
+  // primary set and each re-check set, not the primary points alone.
+  LambdaSet all = set;
+  for (const LambdaSet& r : rechecks) all.points.insert(all.points.end(), r.points.begin(), r.points.end());
+  cert.bounds = ComputeUltimateBounds(c, all, lm, v.P, P0u, o.scale, bounds);
   cert.assumptions = BoundAssumptions(c, bounds);
   cert.assumptions.insert(cert.assumptions.begin(),
                           set.mode == "vertex"

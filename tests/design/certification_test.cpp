@@ -247,6 +247,33 @@ TEST(ModelSet, ReadsTheSectionStrictly) {
   }
 }
 
+// The bound inputs (Lambda0, Delta0 of the ultimate bounds) are taken over every point the
+// certificate looked at, the re-check sets included, not over the primary points only.
+TEST(Certificate, BoundInputsCoverTheRecheckSets) {
+  CertifyOptions o;
+  o.condition = Condition::kObd;
+  o.route = Route::kLyapunov;
+  o.scale = 0.01;
+  o.Q = o.Q0 = 100 * Eigen::MatrixXd::Identity(4, 4);
+  const LambdaSet set = MakeSpecGrid(ParseGridSpec("S"));
+  LambdaSet wider = set;
+  wider.description = "the S grid with every entry of H and every (d g* - 1) tripled";
+  for (auto& pt : wider.points) {
+    pt.H *= 3.0;
+    pt.d = ((pt.d.cwiseProduct(pt.g_star).array() - 1.0) * 3.0 + 1.0).matrix().cwiseQuotient(pt.g_star);
+  }
+  const Certificate alone = Certify(set, Gains::Paper(2), PaperBounds(), o, nullptr, {}, {});
+  const Certificate with = Certify(set, Gains::Paper(2), PaperBounds(), o, nullptr, {wider}, {});
+  ASSERT_GT(alone.bounds.lambda0, 0.0);
+  ASSERT_GT(alone.bounds.delta0, 0.0);
+  EXPECT_GT(with.bounds.lambda0, 2.0 * alone.bounds.lambda0);
+  EXPECT_GT(with.bounds.delta0, 2.0 * alone.bounds.delta0);
+  // A re-check set inside the primary one changes nothing.
+  const Certificate inside = Certify(set, Gains::Paper(2), PaperBounds(), o, nullptr, {set}, {});
+  EXPECT_EQ(inside.bounds.lambda0, alone.bounds.lambda0);
+  EXPECT_EQ(inside.bounds.delta0, alone.bounds.delta0);
+}
+
 TEST(Certificate, JsonRoundTrip) {
   CertifyOptions o;
   o.condition = Condition::kObd;
