@@ -140,6 +140,15 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
       s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(uc.eps0) + " (given in the config)");
     }
   }
+  if (mode.empty()) {
+    // sf and obd are multi-affine in the box entries: their vertices cover the box exactly, a
+    // grid covers only its points (issue 12 item 4). (57) is not: its default stays the grid.
+    const bool multi_affine = o.condition == Condition::kSf || o.condition == Condition::kObd;
+    mode = multi_affine ? "vertex" : "grid";
+    s.notes.push_back(std::string("uncertainty_set.mode not given: ") +
+                      (multi_affine ? "vertex (the default for sf and obd, exact over the box bounding the points)"
+                                    : "grid (the default for ob57, which is not multi-affine in the entries)"));
+  }
   if (mode == "vertex") s.set = BoundingBoxVertices(s.set, o.condition);
   else if (mode != "grid") throw InputError("--mode " + mode + ": expected grid or vertex");
   s.mode = mode;

@@ -35,7 +35,8 @@ int CountKey(const io::ConfigNode& node, const std::string& key, long long fallb
 
 UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n) {
   UncertaintySetConfig c;
-  c.mode = node.Choice("mode", {"grid", "vertex"}, "grid");
+  // Not written: the caller's default (vertex for the multi-affine sf and obd, certify_setup).
+  c.mode = node.Has("mode") ? node.Choice("mode", {"grid", "vertex"}) : std::string();
   const io::ConfigNode coupling = node["coupling"];
   c.coupling_source = coupling.Choice("source", {"model", "bounds"});
   if (c.coupling_source == "model") {
