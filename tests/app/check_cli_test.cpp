@@ -4,6 +4,7 @@
 // diagnostic, never certified.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -160,6 +161,23 @@ TEST(CertifyEnvelopeCli, BadEnvelopeWritesNothing) {
   const CliResult r = RunCli({"certify", bad.string(), "--out", (d / "o").string()});
   EXPECT_EQ(r.status, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("envelope.velocity"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "o"));
+  fs::remove_all(d);
+}
+
+// An enclosure that cannot be completed (issue 12 item 9): a link mass of 1e-30 kg is valid
+// input, but then det M(q) can be 0 over a cell, so the inverse diverges in ball arithmetic:
+// exit 3, one line naming the sub-box, nothing written; never a silent "certified".
+TEST(CertifyEnvelopeCli, AnEnclosureThatCannotBeCompletedExitsThreeNamingTheSubBox) {
+  const fs::path d = Scratch("check", "singular");
+  fs::path bad = Variant(Certified(), d, "masses: \\{lower: \\[0.98, 0.98\\], upper: \\[1.02, 1.02\\]\\}",
+                         "masses: {lower: [1e-30, 0.98], upper: [1e-30, 1.02]}");
+  bad = Variant(bad, d, "payload: \\[0.0, 0.05\\]", "payload: [0.0, 0.0]");
+  bad = Variant(bad, d, "\n    masses: \\[1.0, 1.0\\]", "\n    masses: [1e-30, 1.0]");
+  const CliResult r = RunCli({"certify", bad.string(), "--no-margins", "--out", (d / "o").string()});
+  EXPECT_EQ(r.status, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("determinant of M over q1 in ["), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(d / "o"));
   fs::remove_all(d);
 }
