@@ -118,7 +118,7 @@ std::function<int()> SetupCertify(CLI::App& parent) {
   c->add_option("--condition", flags->condition, "ob_envelope | sf_envelope (the real loop over the config's envelope) | sf | ob57 | obd (scaled-set diagnostics) (default: certify.condition, else ob_envelope when the config has an envelope, else obd)");
   c->add_option("--mode", flags->mode, "grid | vertex (default: uncertainty_set.mode)");
   c->add_option("--grid", flags->grid, "A SPEC grid instead of the config's set: paper:ND,NE,NDD, halton:n,N, S, M, L, XL");
-  c->add_option("--scale", flags->scale, "Factor on the uncertainty set (default: certify.scale, else 1)");
+  c->add_option("--scale", flags->scale, "Factor on the uncertainty set (default: certify.scale, else 1)")->check(Number(0.0));
   c->add_option("--route", flags->route, "synthesis (LMI core) | lyapunov (P, P0 of (13)/(44))");
   c->add_option("--solver", flags->solver, "SDP solver for the synthesis route: barrier | csdp (default: certify.solver, else barrier)");
   c->add_option("--out", flags->out, "Output folder (certificate.json, report.md, plots)");

@@ -4,7 +4,13 @@
 /// so that main.cpp never changes when one is added.
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +40,49 @@ struct RegisterCommand {
     CommandRegistry().push_back({std::move(name), std::move(setup)});
   }
 };
+
+namespace internal {
+inline std::string Shown(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+inline std::string Quoted(const std::string& s) { return "'" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "'"; }
+}  // namespace internal
+
+/// A flag's number: finite, in [lo, hi] (lo excluded when `lo_open`). CLI11's own Range and
+/// PositiveNumber print double's bounds with 309 digits and call a non-number "not in
+/// range"; this one says what was expected and what it got (CLI11 prefixes the flag).
+inline CLI::Validator Number(double lo, double hi = std::numeric_limits<double>::infinity(), bool lo_open = false) {
+  std::string want = "a finite number";
+  if (std::isinf(hi)) want += lo_open ? " > " + internal::Shown(lo) : " >= " + internal::Shown(lo);
+  else want += std::string(" in ") + (lo_open ? "(" : "[") + internal::Shown(lo) + ", " + internal::Shown(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const char* b = text.c_str();
+        char* end = nullptr;
+        errno = 0;
+        const double v = text.empty() ? 0.0 : std::strtod(b, &end);
+        const bool parsed = !text.empty() && end && *end == '\0' && errno != ERANGE && std::isfinite(v);
+        if (!parsed || v < lo || (lo_open && v == lo) || v > hi) return "expected " + want + ", got " + internal::Quoted(text);
+        return std::string();
+      },
+      want);
+}
+
+/// A flag's integer, in [lo, hi] (written in digits: 1e6 is not an integer here).
+inline CLI::Validator Integer(long long lo, long long hi) {
+  const std::string want = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        long long v = 0;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
+          return "expected " + want + ", got " + internal::Quoted(text);
+        return std::string();
+      },
+      want);
+}
 
 /// True when standard error is a terminal (progress bars are shown only then).
 bool StderrIsTerminal();

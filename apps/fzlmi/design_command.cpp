@@ -303,9 +303,9 @@ std::function<int()> SetupDesign(CLI::App& parent) {
   c->add_option("--objective", flags->objective, "scale_margin | margin | bound (default: design.objective)");
   c->add_option("--mode", flags->mode, "grid | vertex (default: uncertainty_set.mode)");
   c->add_option("--grid", flags->grid, "A SPEC grid instead of the config's set: paper:ND,NE,NDD, halton:n,N, S, M, L, XL");
-  c->add_option("--scale", flags->scale, "Factor on the set to certify (default: certify.scale, else 1)");
-  c->add_option("--budget", flags->budget, "Inner evaluations of the NLopt phases (default: design.budget)");
-  c->add_option("--seed", flags->seed, "Seed of the global phase (default: design.seed)");
+  c->add_option("--scale", flags->scale, "Factor on the set to certify (default: certify.scale, else 1)")->check(Number(0.0));
+  c->add_option("--budget", flags->budget, "Inner evaluations of the NLopt phases (default: design.budget)")->check(Integer(1, 100000));
+  c->add_option("--seed", flags->seed, "Seed of the global phase (default: design.seed)")->check(Integer(0, 4294967295LL));
   c->add_option("--solver", flags->solver, "SDP solver of the inner problems: barrier | csdp (default: certify.solver)");
   c->add_flag("--no-refine", flags->no_refine, "Skip the Ipopt refinement of gains and Lyapunov matrices");
   c->add_option("--out", flags->out, "Output folder (design.yaml, certificate.json, report.md, plots)");

@@ -315,20 +315,20 @@ std::function<int()> SetupSdp(CLI::App& parent) {
   solve->add_option("FILE", sa->file, "SDPA sparse file: minimise c^T x s.t. sum x_i F_i - F_0 >= 0")->required();
   solve->add_flag("--json", sa->json, "Print a JSON object (status, objective, iterations, solve_s, ...)");
   solve->add_flag("--margin", sa->margin, "Margin mode: c must be -e_t; reports t* and 'marginal' when |t*| is tiny");
-  solve->add_option("--max-iterations", sa->max_iterations, "Interior-point iteration limit")->capture_default_str();
-  solve->add_option("--gap-tol", sa->gap_tol, "Relative duality gap asked for")->capture_default_str();
-  solve->add_option("--feas-tol", sa->feas_tol, "Relative primal/dual residuals asked for")->capture_default_str();
+  solve->add_option("--max-iterations", sa->max_iterations, "Interior-point iteration limit")->check(Integer(1, 1000000))->capture_default_str();
+  solve->add_option("--gap-tol", sa->gap_tol, "Relative duality gap asked for")->check(Number(0.0, 1.0, true))->capture_default_str();
+  solve->add_option("--feas-tol", sa->feas_tol, "Relative primal/dual residuals asked for")->check(Number(0.0, 1.0, true))->capture_default_str();
   solve->add_option("--infeas-tol", sa->infeas_tol, "Residual of a normalised infeasibility certificate")
-      ->capture_default_str();
-  solve->add_option("--margin-tol", sa->margin_tol, "Margin mode: |t*| within this is marginal")->capture_default_str();
-  solve->add_option("--threads", sa->threads, "Threads for the block loops (0: all cores)")->capture_default_str();
+      ->check(Number(0.0, 1.0, true))->capture_default_str();
+  solve->add_option("--margin-tol", sa->margin_tol, "Margin mode: |t*| within this is marginal")->check(Number(0.0))->capture_default_str();
+  solve->add_option("--threads", sa->threads, "Threads for the block loops (0: all cores)")->check(Integer(0, 1024))->capture_default_str();
   solve->add_option("--schur", sa->schur, "Newton system factorisation: auto, dense or sparse")->capture_default_str();
   solve->add_option("--coefficients", sa->coefficients,
                     "Storage of the F_i per block: auto, dense or sparse (entry lists, sparse Schur formulas)")
       ->capture_default_str();
   solve->add_option("--min-radius", sa->min_radius,
                     "A Farkas certificate is reported certified only if it excludes every x with ||x||_1 below this")
-      ->capture_default_str();
+      ->check(Number(0.0, std::numeric_limits<double>::infinity(), true))->capture_default_str();
   solve->add_flag("--verbose", sa->verbose, "One line per iteration on standard error");
   solve->add_flag("--no-block-generation", sa->no_block_generation,
                   "Solve the whole problem at once, never over a subset of its blocks (block generation)");
@@ -337,11 +337,11 @@ std::function<int()> SetupSdp(CLI::App& parent) {
   CLI::App* exp = sdp->add_subcommand("export", "Write a SPEC benchmark family (sf, ob57, obd) as an SDPA sparse file");
   exp->add_option("--family", ea->family, "sf, ob57 or obd")->required();
   exp->add_option("--grid", ea->grid, "paper:ND,NE,NDD or halton:n,N (or S, M, L, XL)")->required();
-  exp->add_option("--scale", ea->scale, "Factor s on Lambda_k = s H_k D_k")->capture_default_str();
-  exp->add_option("--kp", ea->kp, "Proportional gain of every joint")->capture_default_str();
-  exp->add_option("--kd", ea->kd, "Derivative gain of every joint")->capture_default_str();
-  exp->add_option("--l1", ea->l1, "Observer gain l1 of every joint")->capture_default_str();
-  exp->add_option("--l2", ea->l2, "Observer gain l2 of every joint")->capture_default_str();
+  exp->add_option("--scale", ea->scale, "Factor s on Lambda_k = s H_k D_k")->check(Number(0.0))->capture_default_str();
+  exp->add_option("--kp", ea->kp, "Proportional gain of every joint")->check(Number(0.0, std::numeric_limits<double>::infinity(), true))->capture_default_str();
+  exp->add_option("--kd", ea->kd, "Derivative gain of every joint")->check(Number(0.0, std::numeric_limits<double>::infinity(), true))->capture_default_str();
+  exp->add_option("--l1", ea->l1, "Observer gain l1 of every joint")->check(Number(0.0, std::numeric_limits<double>::infinity(), true))->capture_default_str();
+  exp->add_option("--l2", ea->l2, "Observer gain l2 of every joint")->check(Number(0.0, std::numeric_limits<double>::infinity(), true))->capture_default_str();
   exp->add_option("-o,--out", ea->out, "Output .dat-s file (written atomically)")->required();
 
   return [sdp, solve, exp, sa, ea] {

@@ -204,9 +204,9 @@ std::function<int()> SetupSimulate(CLI::App& parent) {
   cmd->add_option("--mode", flags->mode, "observer (37) | state (9) (overrides simulation.mode)")
       ->check(CLI::IsMember({"observer", "state"}));
   cmd->add_option("--t-end", flags->t_end, "final time in s (overrides simulation.t_end)")
-      ->check(CLI::PositiveNumber);
+      ->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
   cmd->add_option("--dt", flags->dt, "RK4 step / dopri5 first step in s (overrides simulation.dt)")
-      ->check(CLI::PositiveNumber);
+      ->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
   cmd->add_option("--integrator", flags->integrator, "rk4 | dopri5 (overrides simulation.integrator)")
       ->check(CLI::IsMember({"rk4", "dopri5"}));
   cmd->add_option("--out", flags->out, "output folder (default simulate-out)");

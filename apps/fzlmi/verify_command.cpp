@@ -354,11 +354,11 @@ std::function<int()> SetupVerify(CLI::App& parent) {
                   "certificate.json (with --config) or a config (certified first)")
       ->required();
   cmd->add_option("--config", flags->config, "the config whose loop the certificate certifies (with a certificate)");
-  cmd->add_option("--runs", flags->runs, "number of runs (default verify.runs, else 1000)");
-  cmd->add_option("--seed", flags->seed, "campaign seed (default verify.seed, else 1)");
-  cmd->add_option("--jobs", flags->jobs, "worker threads (default 0: every hardware thread)");
-  cmd->add_option("--t-end", flags->t_end, "simulated time per run (s; default verify.t_end, else simulation.t_end)");
-  cmd->add_option("--dt", flags->dt, "integration step (s; default verify.dt, else simulation.dt)");
+  cmd->add_option("--runs", flags->runs, "number of runs (default verify.runs, else 1000)")->check(Integer(1, 100000000));
+  cmd->add_option("--seed", flags->seed, "campaign seed (default verify.seed, else 1)")->check(Integer(0, std::numeric_limits<long long>::max()));
+  cmd->add_option("--jobs", flags->jobs, "worker threads (default 0: every hardware thread)")->check(Integer(0, 1024));
+  cmd->add_option("--t-end", flags->t_end, "simulated time per run (s; default verify.t_end, else simulation.t_end)")->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
+  cmd->add_option("--dt", flags->dt, "integration step (s; default verify.dt, else simulation.dt)")->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
   cmd->add_option("--bounds", flags->bounds, "scaled-set certificates (--diagnostic): which bounds to check, corrected (default) or printed")
       ->check(CLI::IsMember({"corrected", "printed"}));
   cmd->add_option("--out", flags->out, "output folder (default verify-out)");

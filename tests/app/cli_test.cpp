@@ -1,6 +1,9 @@
 // The command line's own behaviour: subcommand dispatch, version, bad flags.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "support/run_cli.hpp"
 
 namespace fzlmi::testing {
@@ -29,6 +32,34 @@ TEST(Cli, UnknownFlagIsBadInput) {
   const CliResult r = RunCli({"--no-such-flag"});
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(LineCount(r.err), 1) << r.err;
+}
+
+// A numeric flag says what it expected and what it got, on one line (issue 15: CLI11's own
+// validators printed double's range with 309 digits and called a non-number "not in range").
+TEST(Cli, NumericFlagsSayWhatTheyExpected) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"simulate", "c.yaml", "--t-end", "1e400"}, "--t-end: expected a finite number > 0, got '1e400'"},
+      {{"simulate", "c.yaml", "--t-end", "abc"}, "--t-end: expected a finite number > 0, got 'abc'"},
+      {{"simulate", "c.yaml", "--dt", "0"}, "--dt: expected a finite number > 0, got '0'"},
+      {{"verify", "c.json", "--runs", "1e6"}, "--runs: expected an integer in [1, 100000000], got '1e6'"},
+      {{"verify", "c.json", "--jobs", "-1"}, "--jobs: expected an integer in [0, 1024], got '-1'"},
+      {{"certify", "c.yaml", "--scale", "nan"}, "--scale: expected a finite number >= 0, got 'nan'"},
+      {{"design", "c.yaml", "--seed", "4294967296"}, "--seed: expected an integer in [0, 4294967295], got '4294967296'"},
+      {{"sdp", "solve", "f.dat-s", "--gap-tol", "2"}, "--gap-tol: expected a finite number in (0, 1], got '2'"},
+      {{"sdp", "solve", "f.dat-s", "--threads", "x"}, "--threads: expected an integer in [0, 1024], got 'x'"},
+      {{"sdp", "export", "--family", "sf", "--grid", "S", "--kp", "-5"}, "--kp: expected a finite number > 0, got '-5'"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = RunCli(c.args);
+    EXPECT_EQ(r.status, 2) << c.message << ": " << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("179769313486231570814527423731704356798070567525844996598917476803157260780028538760589558632766878171540458953514382464234321326889464182768467546703537516986049910576551282076245490090389328944075868508455133942304583236903222948165808559332123348274797826204144723168738177180919299881250404026184124858368"), std::string::npos);
+  }
 }
 
 }  // namespace
