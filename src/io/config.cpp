@@ -1,5 +1,6 @@
 #include "fzlmi/io/config.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -341,6 +342,10 @@ Config Config::Parse(const std::string& text, const std::string& name) {
   doc->name = name;
   try {
     doc->root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own text for this is "bad file".
+    throw InputError(MarkString(name, e.mark) + ": nested " + std::to_string(e.depth()) +
+                     " levels deep or more (a config is a few levels deep)");
   } catch (const YAML::Exception& e) {
     throw InputError(MarkString(name, e.mark) + ": malformed YAML: " + e.msg);
   }

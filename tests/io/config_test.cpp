@@ -92,6 +92,17 @@ TEST(ConfigStrict, AKeyWrittenTwiceIsAnError) {
   EXPECT_EQ(ErrorOf([] { Config::Parse("a: {b: 1}\nc: {b: 2}\nl: [{u: 1}, {u: 2}]\n", "t.yaml"); }), "");
 }
 
+TEST(ConfigStrict, DeepNestingIsNamedAsSuch) {
+  // yaml-cpp's own message for this is "bad file".
+  const std::string deep = "a: " + std::string(5000, '[') + std::string(5000, ']') + "\n";
+  const std::string e = ErrorOf([&] { Config::Parse(deep, "t.yaml"); });
+  EXPECT_EQ(e.rfind("t.yaml:1:", 0), 0u) << e;
+  EXPECT_NE(e.find("levels deep or more"), std::string::npos) << e;
+  EXPECT_EQ(e.find("bad file"), std::string::npos) << e;
+  // A config's few levels are fine.
+  EXPECT_EQ(ErrorOf([] { Config::Parse("a: {b: {c: [[1, 2], [3]]}}\n", "t.yaml"); }), "");
+}
+
 TEST(ConfigStrict, ASecondDocumentIsAnErrorAtItsLine) {
   const std::string msg = "t.yaml:3:1: a second YAML document starts here (a config file holds one YAML document)";
   EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n---\nc: 3\n", "t.yaml"); }), msg);
