@@ -75,7 +75,38 @@ UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n)
     c.random_samples = CountKey(*r, "random_samples", 1000, 0, 10'000'000);
     c.seed = static_cast<unsigned>(CountKey(*r, "seed", 1, 0, 2'000'000'000));
   }
+  // Bounded up front: the grid is a product, so a few samples keys can ask for more points
+  // than memory holds (10,000 samples per joint: 1e8 points, 4.7 GB before anything else).
+  for (const int refine : {1, c.refine}) {
+    const long double points = ConfiguredSetPointCount(c, n, refine);
+    if (points > kMaxConfiguredSetPoints) {
+      std::ostringstream os;
+      os << "the uncertainty set would have " << static_cast<double>(points) << " points"
+         << (refine > 1 ? " in its re-check (recheck.refine = " + std::to_string(refine) + ")" : std::string())
+         << ", more than " << static_cast<double>(kMaxConfiguredSetPoints)
+         << ": it is the product of coupling.samples (per moving joint), approximation_error.samples and "
+            "inverse_gain_samples (per joint); lower them";
+      const auto at = coupling.Find("samples");
+      if (at) at->Fail(os.str());
+      node.Fail(os.str());
+    }
+  }
   return c;
+}
+
+long double ConfiguredSetPointCount(const UncertaintySetConfig& c, int n, int refine) {
+  auto refined = [refine](int k) { return static_cast<long double>(k <= 1 ? 1 : refine * (k - 1) + 1); };
+  long double points = 1.0L;
+  if (c.coupling_source == "model") {
+    for (int i = 0; i < n && i < c.q_min.size() && i < c.q_max.size(); ++i)
+      if (c.q_min(i) != c.q_max(i)) points *= refined(c.coupling_samples);
+  } else {
+    points *= std::pow(refined(c.coupling_samples), static_cast<long double>(n * (n - 1) / 2));
+    points *= std::pow(refined(c.d_samples), static_cast<long double>(n));  // g*_i
+  }
+  points *= std::pow(refined(c.eps_samples), static_cast<long double>(n));
+  points *= std::pow(refined(c.d_samples), static_cast<long double>(n));
+  return points;
 }
 
 namespace {

@@ -150,5 +150,43 @@ TEST(ConfiguredSet, BadBoundsAreRefused) {
   EXPECT_THROW(BuildConfiguredSet(ModelConfig(), 2, arm.get(), 2.5, 0.5, 1, nullptr), InputError);
 }
 
+// The point count is known before any point is made: it is exactly the size of the set built
+// (both coupling sources, refined too), and a config asking for more than the limit is
+// refused at uncertainty_set.coupling.samples, with the count.
+TEST(ConfiguredSet, PointCountIsKnownUpFrontAndBounded) {
+  const auto arm = PaperArm();
+  for (UncertaintySetConfig cfg : {ModelConfig(), BoundsConfig()}) {
+    for (int refine : {1, 2}) {
+      const LambdaSet s = BuildConfiguredSet(cfg, 2, arm.get(), kLower, kUpper, refine, nullptr);
+      EXPECT_EQ(ConfiguredSetPointCount(cfg, 2, refine), static_cast<long double>(s.points.size()))
+          << cfg.coupling_source << " refine " << refine;
+    }
+  }
+  const std::string big =
+      "uncertainty_set:\n"
+      "  coupling: {source: model, q_min: [0, 0], q_max: [3, 3], samples: 10000}\n"
+      "  approximation_error: {source: given, eps0: [0.1, 0.1], samples: 3}\n"
+      "  inverse_gain_samples: 3\n";
+  const io::Config c = io::Config::Parse(big, "big.yaml");
+  try {
+    ReadUncertaintySetConfig(c.Root()["uncertainty_set"], 2);
+    FAIL() << "not refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("big.yaml:2:", 0), 0u) << m;
+    EXPECT_NE(m.find("uncertainty_set.coupling.samples"), std::string::npos) << m;
+    EXPECT_NE(m.find("8.1e+09 points"), std::string::npos) << m;
+  }
+  // Within the limit, the re-check's refinement is bounded too.
+  const std::string refined =
+      "uncertainty_set:\n"
+      "  coupling: {source: model, q_min: [0, 0], q_max: [3, 3], samples: 100}\n"
+      "  approximation_error: {source: given, eps0: [0.1, 0.1], samples: 3}\n"
+      "  inverse_gain_samples: 3\n"
+      "  recheck: {refine: 16}\n";
+  const io::Config r = io::Config::Parse(refined, "refined.yaml");
+  EXPECT_THROW(ReadUncertaintySetConfig(r.Root()["uncertainty_set"], 2), InputError);
+}
+
 }  // namespace
 }  // namespace fzlmi::design

@@ -57,6 +57,14 @@ struct UncertaintySetConfig {
 /// Reads the section strictly for n joints (InputError naming the key).
 UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n);
 
+/// The most points a configured set may have (the primary set and its re-check alike); the
+/// reader refuses more, naming uncertainty_set.coupling.samples.
+inline constexpr long double kMaxConfiguredSetPoints = 1'000'000.0L;
+
+/// How many points BuildConfiguredSet makes at `refine` (an upper bound: an axis of zero width
+/// is counted at full size), computed before any is made.
+long double ConfiguredSetPointCount(const UncertaintySetConfig& cfg, int n, int refine);
+
 /// What the model says about the bounds (Assumption 2): the range of g_ii(q) and g_ij(q)
 /// over the region, and every sample where g_ii leaves joint i's [g_m,i, g_M,i].
 struct ModelCheck {
