@@ -109,6 +109,32 @@ std::string Joined(const std::vector<std::string>& items) {
 }
 
 // An envelope certificate (or an envelope config, certified here) checked on the real loop.
+/// The campaign flags over the config's verify section (both kinds of settings have these
+/// fields; the values are range-checked by the flags' validators).
+template <typename Settings>
+void ApplyCampaignFlags(const VerifyFlags& f, Settings* settings) {
+  if (f.runs) {
+    if (*f.runs < 1 || *f.runs > 100000000) throw InputError("--runs: must be in [1, 1e8]");
+    settings->runs = static_cast<int>(*f.runs);
+  }
+  if (f.seed) {
+    if (*f.seed < 0) throw InputError("--seed: must be >= 0");
+    settings->seed = static_cast<std::uint64_t>(*f.seed);
+  }
+  if (f.jobs) {
+    if (*f.jobs < 0) throw InputError("--jobs: must be >= 0 (0: every hardware thread)");
+    settings->jobs = *f.jobs;
+  }
+  if (f.t_end) {
+    if (!(*f.t_end > 0.0) || !std::isfinite(*f.t_end)) throw InputError("--t-end: must be a positive number of seconds");
+    settings->t_end = *f.t_end;
+  }
+  if (f.dt) {
+    if (!(*f.dt > 0.0) || !std::isfinite(*f.dt)) throw InputError("--dt: must be a positive number of seconds");
+    settings->dt = *f.dt;
+  }
+}
+
 int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certificate_given,
                       const std::string& config_file) {
   if (f.diagnostic)
@@ -130,26 +156,7 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
   for (const char* s : {"simulation", "design", "uncertainty_set"}) root.Skip(s);
   config.RejectUnknownKeys();
   const sim::Scenario scenario = sim::ReadScenario(io::Config::Load(config_file));
-  if (f.runs) {
-    if (*f.runs < 1 || *f.runs > 100000000) throw InputError("--runs: must be in [1, 1e8]");
-    settings.runs = static_cast<int>(*f.runs);
-  }
-  if (f.seed) {
-    if (*f.seed < 0) throw InputError("--seed: must be >= 0");
-    settings.seed = static_cast<std::uint64_t>(*f.seed);
-  }
-  if (f.jobs) {
-    if (*f.jobs < 0) throw InputError("--jobs: must be >= 0 (0: every hardware thread)");
-    settings.jobs = *f.jobs;
-  }
-  if (f.t_end) {
-    if (!(*f.t_end > 0.0) || !std::isfinite(*f.t_end)) throw InputError("--t-end: must be a positive number of seconds");
-    settings.t_end = *f.t_end;
-  }
-  if (f.dt) {
-    if (!(*f.dt > 0.0) || !std::isfinite(*f.dt)) throw InputError("--dt: must be a positive number of seconds");
-    settings.dt = *f.dt;
-  }
+  ApplyCampaignFlags(f, &settings);
   if (!f.no_plots && !io::GnuplotAvailable())
     throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
   io::StagedOutput out(f.out);  // checks the folder before anything long runs
@@ -258,26 +265,7 @@ int RunVerify(const VerifyFlags& f) {
       root.Skip(other);
     verify_cfg.RejectUnknownKeys();
   }
-  if (f.runs) {
-    if (*f.runs < 1 || *f.runs > 100000000) throw InputError("--runs: must be in [1, 1e8]");
-    settings.runs = static_cast<int>(*f.runs);
-  }
-  if (f.seed) {
-    if (*f.seed < 0) throw InputError("--seed: must be >= 0");
-    settings.seed = static_cast<std::uint64_t>(*f.seed);
-  }
-  if (f.jobs) {
-    if (*f.jobs < 0) throw InputError("--jobs: must be >= 0 (0: every hardware thread)");
-    settings.jobs = *f.jobs;
-  }
-  if (f.t_end) {
-    if (!(*f.t_end > 0.0) || !std::isfinite(*f.t_end)) throw InputError("--t-end: must be a positive number of seconds");
-    settings.t_end = *f.t_end;
-  }
-  if (f.dt) {
-    if (!(*f.dt > 0.0) || !std::isfinite(*f.dt)) throw InputError("--dt: must be a positive number of seconds");
-    settings.dt = *f.dt;
-  }
+  ApplyCampaignFlags(f, &settings);
   if (!f.bounds.empty()) settings.bounds = f.bounds == "printed" ? certify::BoundForms::kPrinted : certify::BoundForms::kCorrected;
   if (!f.diagnostic) {
     if (certificate_given) certify::ReadCertificateJson(text, f.input);  // a malformed file is bad input first

@@ -703,14 +703,12 @@ AlphaSolve SolveAtAlpha(const ProblemSpec& spec, double alpha) {
 AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
                        std::vector<std::pair<double, double>>* history, int* solves) {
   AlphaSolve best;
-  double best_alpha = 0.0;
   int best_k = -1;
   std::vector<double> grid(static_cast<size_t>(o.alpha_grid));
   // dV/dt <= -alpha V needs alpha < 2 sigma at every vertex (sigma its stability margin).
   const double hi = std::min(o.alpha_max, 1.98 * spec.sigma), lo = std::max(o.alpha_min * spec.sigma, 1e-12);
   if (!(hi > lo)) return best;
   const double la = std::log(lo), lb = std::log(hi);
-  int grid_size = o.alpha_grid;
   // A pilot solve sets the scaling from the ellipsoid itself: T_jj = 2^round(log2 of the
   // ellipsoid's reach in coordinate j), so that the solver's P-hat = T P T is near the
   // identity in every later solve (the balancing scale of the nominal loop is only a start).
@@ -741,24 +739,19 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
   // From the top down: small alphas are the ones that approach infeasibility (beta_a + beta_r
   // <= alpha), where interior-point solves are slowest and least reliable, so they come last.
   for (int k = 0; k < o.alpha_grid; ++k) grid[static_cast<size_t>(k)] = std::exp(la + (lb - la) * k / (o.alpha_grid - 1));
-  int grid_lo = 0;
   for (int k = o.alpha_grid - 1; k >= 0; --k) {
     AlphaSolve s = eval(grid[static_cast<size_t>(k)]);
     if (s.ok && s.objective < best.objective) {
       best = s;
-      best_alpha = grid[static_cast<size_t>(k)];
       best_k = k;
     }
     // Feasible alphas form an interval: past the first failure after a success, none is.
-    if (!s.ok && best_k >= 0) {
-      grid_lo = k;
-      break;
-    }
+    if (!s.ok && best_k >= 0) break;
   }
   if (best_k < 0) return best;
   // Golden section on log alpha in the bracket of the best grid point.
-  double a = std::log(grid[static_cast<size_t>(std::max(best_k - 1, grid_lo))]);
-  double b = std::log(grid[static_cast<size_t>(std::min(best_k + 1, grid_size - 1))]);
+  double a = std::log(grid[static_cast<size_t>(std::max(best_k - 1, 0))]);
+  double b = std::log(grid[static_cast<size_t>(std::min(best_k + 1, o.alpha_grid - 1))]);
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
   AlphaSolve s1 = eval(std::exp(x1)), s2 = eval(std::exp(x2));
@@ -779,7 +772,6 @@ AlphaSolve SearchAlpha(const ProblemSpec& spec, const EnvelopeCertifyOptions& o,
   }
   for (AlphaSolve* s : {&s1, &s2})
     if (s->ok && s->objective < best.objective) best = *s;
-  (void)best_alpha;
   return best;
 }
 
