@@ -36,6 +36,7 @@ struct CertifyFlags {
   std::string out = "certify-out";
   bool no_plots = false;
   bool no_margins = false;
+  bool no_fits = false;
   std::string command;
 };
 
@@ -47,12 +48,14 @@ int RunEnvelopeCertify(const CertifyFlags& flags, const io::Config& config, cons
   ov.condition = flags.condition;
   ov.scale = flags.scale;
   ov.no_margins = flags.no_margins;
+  ov.no_fits = flags.no_fits;
   const design::EnvelopeSetup setup = design::ReadEnvelopeSetup(root, ov);
   for (const char* s : {"simulation", "design", "verify", "uncertainty_set"}) root.Skip(s);
   config.RejectUnknownKeys();
   io::StagedOutput out(flags.out);
   const auto t0 = std::chrono::steady_clock::now();
   design::EnvelopeCertificate cert = design::CertifyEnvelope(setup.envelope, setup.controller, setup.options);
+  design::AddApproximationFits(setup, &cert);
   cert.config_sha256 = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
   io::EnvelopeReportContext ctx;
   ctx.command = flags.command;
@@ -124,6 +127,7 @@ std::function<int()> SetupCertify(CLI::App& parent) {
   c->add_option("--out", flags->out, "Output folder (certificate.json, report.md, plots)");
   c->add_flag("--no-plots", flags->no_plots, "Do not write the PNG plots");
   c->add_flag("--no-margins", flags->no_margins, "Envelope conditions: skip the physical-margin bisections");
+  c->add_flag("--no-fits", flags->no_fits, "Envelope conditions: skip the approximation fits of f and g (informational)");
   return [flags, c] {
     flags->command = RecordedCommand("certify", flags->config, *c);
     return RunCertify(*flags);

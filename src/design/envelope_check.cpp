@@ -103,6 +103,42 @@ void CompareClaim(Comparer& c, const std::string& name, const EllipsoidClaim& a,
   c.Num(name + ".blocks", a.blocks, b.blocks, 0);
 }
 
+void CompareFit(Comparer& c, const std::string& name, const TermFit& a, const TermFit& b) {
+  constexpr double kFit = 1e-6;  // interior-point solutions: the last bits may differ between machines
+  c.Text(name + ".term", a.term, b.term);
+  c.Text(name + ".projection_set", a.projection_set, b.projection_set);
+  if (a.theta.size() != b.theta.size() || a.eps.size() != b.eps.size()) {
+    c.Text(name, "one entry per joint", "sizes differ");
+    return;
+  }
+  for (size_t i = 0; i < b.theta.size(); ++i) {
+    const std::string k = name + ".theta[" + std::to_string(i) + "]";
+    c.Vec(k, a.theta[i], b.theta[i], kFit);
+    const std::string e = name + ".eps[" + std::to_string(i) + "]";
+    c.Num(e + ".lower", a.eps[i].lower, b.eps[i].lower, kFit);
+    c.Num(e + ".upper", a.eps[i].upper, b.eps[i].upper, kFit);
+    c.Vec(e + ".witness", a.eps[i].witness, b.eps[i].witness, kFit);
+    c.Num(e + ".boxes", a.eps[i].boxes, b.eps[i].boxes, 0);
+    c.Flag(e + ".converged", a.eps[i].converged, b.eps[i].converged);
+  }
+  c.Vec(name + ".eps_samples", a.eps_samples, b.eps_samples, kFit);
+  c.Vec(name + ".eps_unconstrained", a.eps_unconstrained, b.eps_unconstrained, kFit);
+  c.Flag(name + ".contains_minimax", a.contains_minimax, b.contains_minimax);
+  c.Num(name + ".samples", a.samples, b.samples, 0);
+  if (b.term == "f") {
+    c.Num(name + ".radius_needed", a.radius_needed, b.radius_needed, 1e-4);
+  } else {
+    c.Vec(name + ".lower_needed", a.lower_needed, b.lower_needed, 1e-4);
+    c.Vec(name + ".upper_needed", a.upper_needed, b.upper_needed, 1e-4);
+  }
+}
+
+EnvelopeSetup EnvelopeSetupWithFits(const EnvelopeSetup& setup) {
+  EnvelopeSetup s = setup;
+  s.fits = true;
+  return s;
+}
+
 }  // namespace
 
 EnvelopeCheckResult CheckEnvelopeCertificate(const EnvelopeCertificate& claimed, const EnvelopeSetup& setup,
@@ -208,6 +244,17 @@ EnvelopeCheckResult CheckEnvelopeCertificate(const EnvelopeCertificate& claimed,
       } catch (const InputError& e) {
         claim_problems.push_back("s_star." + u.part + ": " + e.what());
       }
+    }
+  }
+  // The approximation fits are informational (absent: not computed), but when a certificate
+  // states them they are claims like any other: recomputed from the config and compared.
+  if (claimed.fits) {
+    try {
+      AddApproximationFits(EnvelopeSetupWithFits(setup), &r.recomputed);
+      CompareFit(c, "approximation_fits.f", claimed.fits->f, r.recomputed.fits->f);
+      CompareFit(c, "approximation_fits.g", claimed.fits->g, r.recomputed.fits->g);
+    } catch (const NumericalError& e) {
+      claim_problems.push_back(std::string("approximation_fits: ") + e.what());
     }
   }
   r.consistent = claim_problems.empty();

@@ -33,7 +33,8 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
   EnvelopeSetup s;
   const robot::TwoLinkArmOptions arm = robot::ReadTwoLinkArmOptions(root["robot"]);
   const int n = 2;
-  const fuzzy::FuzzyRuleBases bases(fuzzy::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
+  s.bases = fuzzy::FuzzyRuleBases(fuzzy::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
+  const fuzzy::FuzzyRuleBases& bases = s.bases;
   const control::ControllerConfig ctrl = control::ReadControllerConfig(root["controller"], n);
   if (!root.Has("envelope"))
     root["envelope"];  // throws "missing required key": the envelope conditions need it
@@ -101,6 +102,18 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
       if (b < 0 || b > 50) sb->Fail("must be in [0, 50]");
       o.s_star_bisections = static_cast<int>(b);
     }
+    if (const auto ft = cs->Find("fits")) {
+      s.fits = ft->Bool("enabled", true);
+      EnvelopeFitOptions& f = s.fit_options;
+      const long long n_s = ft->Integer("samples", f.samples);
+      if (n_s < 2 || n_s > 12) (*ft)["samples"].Fail("must be in [2, 12]");
+      f.samples = static_cast<int>(n_s);
+      f.relative_gap = ft->Positive("relative_gap", f.relative_gap);
+      if (f.relative_gap >= 1) (*ft)["relative_gap"].Fail("must be in (0, 1)");
+      const long long boxes = ft->Integer("max_boxes", f.max_boxes);
+      if (boxes < 3 || boxes > 10000000) (*ft)["max_boxes"].Fail("must be in [3, 10^7]");
+      f.max_boxes = static_cast<int>(boxes);
+    }
     // The scaled-set conditions' keys: checked, compared with the envelope, never used.
     cs->Choice("route", {"synthesis", "lyapunov"}, "synthesis");
     cs->Choice("solver", {"barrier", "csdp"}, "barrier");
@@ -128,9 +141,17 @@ EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverri
     o.margin_quantities.clear();
     o.s_star_bisections = 0;
   }
+  if (flags.no_fits) s.fits = false;
   std::string why;
   if (!o.IsValid(&why)) throw InputError("certify: " + why);
+  if (!s.fit_options.IsValid(&why)) throw InputError("certify.fits: " + why);
   return s;
+}
+
+void AddApproximationFits(const EnvelopeSetup& setup, EnvelopeCertificate* cert) {
+  if (!setup.fits) return;
+  cert->fits = FitOverEnvelope(setup.envelope, setup.bases, setup.controller, setup.fit_options);
+  for (auto& f : FitFindings(*cert->fits, setup.controller)) cert->findings.push_back(std::move(f));
 }
 
 }  // namespace fzlmi::design

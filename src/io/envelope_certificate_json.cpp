@@ -52,6 +52,77 @@ json EnvelopeJson(const design::OperatingEnvelope& e) {
           {"parameters", par}};
 }
 
+
+json FitJson(const design::TermFit& t) {
+  using internal::Number;
+  using internal::Vector;
+  json theta = json::array(), eps = json::array();
+  for (const auto& th : t.theta) theta.push_back(Vector(th));
+  for (const auto& e : t.eps)
+    eps.push_back({{"lower", Number(e.lower)},
+                   {"upper", Number(e.upper)},
+                   {"witness", Vector(e.witness)},
+                   {"boxes", e.boxes},
+                   {"converged", e.converged}});
+  json j = {{"term", t.term},
+            {"projection_set", t.projection_set},
+            {"theta", theta},
+            {"eps_samples", Vector(t.eps_samples)},
+            {"eps", eps},
+            {"eps_unconstrained", Vector(t.eps_unconstrained)},
+            {"contains_minimax", t.contains_minimax},
+            {"samples", t.samples},
+            {"solver_status", t.solver_status},
+            {"iterations", t.iterations}};
+  if (t.term == "f") {
+    j["radius_needed"] = Number(t.radius_needed);
+  } else {
+    j["lower_needed"] = Vector(t.lower_needed);
+    j["upper_needed"] = Vector(t.upper_needed);
+  }
+  return j;
+}
+
+design::TermFit FitFromJson(const json& j, const std::string& w, const std::string& term, int n) {
+  using namespace internal;
+  design::TermFit t;
+  t.term = GetString(j, "term", w);
+  if (t.term != term) throw InputError(w + ": key 'term': expected '" + term + "'");
+  t.projection_set = GetString(j, "projection_set", w);
+  const json& theta = GetArray(j, "theta", w);
+  if (theta.size() != static_cast<size_t>(n)) throw InputError(w + ": key 'theta': expected one vector per joint");
+  for (size_t i = 0; i < theta.size(); ++i) {
+    json holder = {{"theta", theta[i]}};
+    const Eigen::VectorXd v = GetVector(holder, "theta", w);
+    if (v.size() == 0 || v.size() > 100000) throw InputError(w + ": key 'theta': a joint's vector is empty or too long");
+    t.theta.push_back(v);
+  }
+  t.eps_samples = GetVector(j, "eps_samples", w, n);
+  const json& eps = GetArray(j, "eps", w);
+  if (eps.size() != static_cast<size_t>(n)) throw InputError(w + ": key 'eps': expected one entry per joint");
+  for (const auto& e : eps) {
+    design::FitErrorBound b;
+    b.lower = GetNumber(e, "lower", w + ": eps[]");
+    b.upper = GetNumber(e, "upper", w + ": eps[]");
+    b.witness = GetVector(e, "witness", w + ": eps[]");
+    b.boxes = GetInt(e, "boxes", w + ": eps[]");
+    b.converged = GetBool(e, "converged", w + ": eps[]");
+    t.eps.push_back(b);
+  }
+  t.eps_unconstrained = GetVector(j, "eps_unconstrained", w, n);
+  t.contains_minimax = GetBool(j, "contains_minimax", w);
+  t.samples = GetInt(j, "samples", w);
+  t.solver_status = GetString(j, "solver_status", w);
+  t.iterations = GetInt(j, "iterations", w);
+  if (term == "f") {
+    t.radius_needed = GetNumber(j, "radius_needed", w);
+  } else {
+    t.lower_needed = GetVector(j, "lower_needed", w, n);
+    t.upper_needed = GetVector(j, "upper_needed", w, n);
+  }
+  return t;
+}
+
 design::OperatingEnvelope EnvelopeFromJson(const json& j, const std::string& w) {
   using namespace internal;
   design::OperatingEnvelope e;
@@ -198,6 +269,12 @@ std::string EnvelopeCertificateToJson(const design::EnvelopeCertificate& c) {
   for (const auto& u : c.s_star)
     ss.push_back({{"part", u.part}, {"factor", Number(u.factor)}, {"failing", Number(u.failing)}, {"solves", u.solves}});
   j["s_star"] = ss;
+  if (c.fits) {
+    j["approximation_fits"] = {{"informational", "not used by the verdict: the argument (E2) credits the adaptation with nothing"},
+                               {"method", c.fits->method},
+                               {"f", FitJson(c.fits->f)},
+                               {"g", FitJson(c.fits->g)}};
+  }
   j["lmi_solves"] = c.lmi_solves;
   json h = json::array();
   for (const auto& [a, v] : c.alpha_history) h.push_back({Number(a), Number(v)});
@@ -304,6 +381,16 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
       us.solves = GetInt(u, "solves", uw);
       c.s_star.push_back(us);
     }
+  }
+  // The fits were added after the first certificates: absent means not computed.
+  if (j.contains("approximation_fits")) {
+    const json& af = GetObject(j, "approximation_fits", name);
+    const std::string aw = name + ": approximation_fits";
+    design::EnvelopeFits fits;
+    fits.method = GetString(af, "method", aw);
+    fits.f = FitFromJson(GetObject(af, "f", aw), aw + ".f", "f", n);
+    fits.g = FitFromJson(GetObject(af, "g", aw), aw + ".g", "g", n);
+    c.fits = fits;
   }
   c.lmi_solves = GetInt(j, "lmi_solves", name);
   return c;

@@ -112,6 +112,33 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
         << N(u.factor) << " | " << (u.failing > 0 ? N(u.failing) : "not found") << " | " << u.solves << " |\n";
     r << "\n";
   }
+  if (c.fits) {
+    const design::EnvelopeFits& f = *c.fits;
+    r << "## Approximation errors over the envelope (informational, not part of the verdict)\n\n"
+         "The best fuzzy approximations of F = -M^-1 (c + g) and of g_ii = [M^-1(q)]_ii over the envelope's states and "
+         "parameter box, with Theta* in the controller's projection sets (Assumption 1 and (7) of the paper, computed). "
+         "The certificate does not use them: (E2) credits the adaptation with nothing. "
+      << f.method << ".\n\n| system | joint | projection set | error on the samples | enclosed sup (attained >=) | "
+         "without the set | contains a minimax Theta* | bound that would |\n|---|---|---|---|---|---|---|---|\n";
+    for (const design::TermFit* t : {&f.f, &f.g}) {
+      for (size_t i = 0; i < t->eps.size(); ++i) {
+        const auto& b = t->eps[i];
+        const Eigen::Index k = static_cast<Eigen::Index>(i);
+        std::string would;
+        std::ostringstream w;  // (a stream: GCC 12 warns falsely on "literal" + string, -Wrestrict)
+        if (t->term == "f")
+          w << "f_M >= " << N(t->radius_needed);
+        else
+          w << "[" << N(t->lower_needed(k)) << ", " << N(t->upper_needed(k)) << "]";
+        would = w.str();
+        r << "| " << t->term << " | " << i + 1 << " | " << t->projection_set << " | " << N(t->eps_samples(k)) << " | "
+          << N(b.upper) << " (" << N(b.lower) << (b.converged ? "" : "; budget reached") << ") | "
+          << N(t->eps_unconstrained(k)) << " | " << (t->contains_minimax ? "yes" : "no") << " | "
+          << (t->contains_minimax ? "-" : would) << " |\n";
+      }
+    }
+    r << "\n";
+  }
   if (!ctx.notes.empty()) {
     r << "## Notes\n\n";
     for (const auto& x : ctx.notes) r << "- " << x << "\n";

@@ -211,6 +211,21 @@ std::vector<Eigen::MatrixXd> Evaluate(const SdpProblem& p, const Eigen::VectorXd
   std::vector<Eigen::MatrixXd> out(p.blocks.size());
   for (std::size_t b = 0; b < p.blocks.size(); ++b) {
     const SdpBlock& blk = p.blocks[b];
+    if (blk.diagonal) {
+      // The diagonal only (an LP block of tens of thousands of rows has no room for its square).
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(blk.size);
+      for (const BlockCoefficient& k : blk.coefficients) {
+        const double w = k.var == 0 ? -f0_factor : x[k.var - 1];
+        if (w == 0.0) continue;
+        if (k.IsDense()) {
+          d += w * k.dense.diagonal();
+        } else {
+          for (const SymEntry& e : k.entries) d(e.row) += w * e.value;
+        }
+      }
+      out[b] = d;
+      continue;
+    }
     Eigen::MatrixXd m = Eigen::MatrixXd::Zero(blk.size, blk.size);
     for (const BlockCoefficient& k : blk.coefficients) {
       const double w = k.var == 0 ? -f0_factor : x[k.var - 1];
@@ -224,7 +239,7 @@ std::vector<Eigen::MatrixXd> Evaluate(const SdpProblem& p, const Eigen::VectorXd
         }
       }
     }
-    out[b] = blk.diagonal ? Eigen::MatrixXd(m.diagonal()) : m;
+    out[b] = m;
   }
   return out;
 }

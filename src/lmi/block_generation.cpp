@@ -100,8 +100,12 @@ std::vector<std::pair<double, int>> FailingBlocks(const SdpProblem& p, const Coe
                                                   double f0_factor, double shift, int threads) {
   const int count = static_cast<int>(left_out.size());
   std::vector<double> value(left_out.size(), kInf);
-  int max_size = 1;
-  for (int b : left_out) max_size = std::max(max_size, p.blocks[b].size);
+  // Scratch for the largest block's storage: n for an LP block, n^2 for a dense one.
+  std::size_t max_stride = 1;
+  for (int b : left_out) {
+    const std::size_t n = std::size_t(p.blocks[b].size);
+    max_stride = std::max(max_stride, p.blocks[b].diagonal ? n : n * n);
+  }
   const int chunks = std::max(1, std::min(64, count));
   threads = std::max(1, std::min(threads, chunks));
   struct Scratch {
@@ -110,8 +114,8 @@ std::vector<std::pair<double, int>> FailingBlocks(const SdpProblem& p, const Coe
   };
   std::vector<Scratch> scratch(threads);
   for (Scratch& s : scratch) {
-    s.a.assign(std::size_t(max_size) * max_size, 0.0);
-    s.l.assign(std::size_t(max_size) * max_size, 0.0);
+    s.a.assign(max_stride, 0.0);
+    s.l.assign(max_stride, 0.0);
   }
   ParallelFor(chunks, threads, [&](int k, int t) {
     Scratch& s = scratch[t];

@@ -46,8 +46,10 @@ struct Workspace {
   std::map<int, std::unique_ptr<Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>>> eig;
   SparseSchurScratch sparse;  ///< for blocks with sparse coefficients
 
-  void Init(int max_size, int max_vars, const std::vector<int>& sizes, std::size_t h_size) {
-    const std::size_t b2 = std::size_t(max_size) * max_size;
+  /// max_stride: the largest block's storage (n^2 dense, n for an LP block), what the
+  /// scratch matrices must hold (not max_size^2: an LP block of 10^4 rows would need gigabytes).
+  void Init(int max_size, std::size_t max_stride, int max_vars, const std::vector<int>& sizes, std::size_t h_size) {
+    const std::size_t b2 = std::max<std::size_t>(max_stride, 1);
     h.assign(std::max<std::size_t>(h_size, 1), 0.0);
     sparse.Init(max_vars, max_size);
     t1.assign(b2, 0.0);

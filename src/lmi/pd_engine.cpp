@@ -80,11 +80,12 @@ PdEngine::PdEngine(const SdpLayout& layout, const BarrierSolverOptions& options)
   sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
   ws_.resize(threads_);
   // H_j of the dense blocks only (a sparse block's Schur part needs no H).
-  std::size_t h_size = 1;
+  std::size_t h_size = 1, max_stride = 1;
   for (const LayoutBlock& b : L.blocks) {
     if (!b.sparse) h_size = std::max(h_size, b.Stride() * std::size_t(b.num_vars));
+    max_stride = std::max(max_stride, b.Stride());
   }
-  for (auto& w : ws_) w.Init(L.max_size, L.max_vars, sizes, h_size);
+  for (auto& w : ws_) w.Init(L.max_size, max_stride, L.max_vars, sizes, h_size);
   const int K = chunks_.count();
   schur_partial_.assign(std::size_t(K) * schur_.num_values(), 0.0);
   vec_partial_.assign(std::size_t(K) * std::max(L.m, 1), 0.0);
@@ -215,12 +216,15 @@ int PdEngine::RefineDirection(double sigma_mu, bool corrector, double* err_befor
 bool PdEngine::FactorSchurByQr() {
   const int m = L.m;
   if (m == 0) return false;
-  std::size_t rows = L.unused_vars.size();
+  std::size_t rows = L.unused_vars.size(), max_stride = 1;
   for (const LayoutBlock& blk : L.blocks) {
     if (blk.num_vars > 0) rows += blk.Stride();
+    max_stride = std::max(max_stride, blk.Stride());
   }
+  // The buffer holds the largest block's rows (n^2 for a dense block, n for an LP block: not
+  // max_size^2, which for an LP block of 10^4 rows would be gigabytes).
   const std::size_t cap = std::max<std::size_t>(
-      std::max<std::size_t>(L.max_size * std::size_t(L.max_size), 1),
+      max_stride,
       std::min<std::size_t>(rows, std::max<std::size_t>(std::size_t(m), (std::size_t(8) << 20) / std::size_t(m))));
   if (qr_buf_.rows() != Eigen::Index(m + cap) || qr_buf_.cols() != m) qr_buf_.resize(Eigen::Index(m + cap), m);
   qr_buf_.setZero();

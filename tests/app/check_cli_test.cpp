@@ -25,6 +25,9 @@ struct Edit {
   const char* field;  // what check must name
   std::function<void(json&)> edit;
   int status = 1;  // 1: does not hold; 2: no longer a well-formed certificate
+  // Keep the approximation fits in the edited certificate (check recomputes them when they
+  // are stated, about 3 s each): only for the edits of the fits themselves.
+  bool keep_fits = false;
 };
 
 class CheckCli : public ::testing::Test {
@@ -40,8 +43,10 @@ class CheckCli : public ::testing::Test {
     delete dir_;
     delete cert_;
   }
-  static CliResult CheckEdited(const std::function<void(json&)>& edit, const fs::path& config = Certified()) {
+  static CliResult CheckEdited(const std::function<void(json&)>& edit, const fs::path& config = Certified(),
+                               bool keep_fits = false) {
     json j = *cert_;
+    if (!keep_fits) j.erase("approximation_fits");  // informational: absent means not computed
     edit(j);
     const fs::path p = *dir_ / "edited.json";
     std::ofstream(p) << j.dump(2);
@@ -69,6 +74,9 @@ TEST_F(CheckCli, HoldsAndCatchesEveryEdit) {
   const std::string report = Slurp(*dir_ / "cert" / "report.md");
   EXPECT_NE(report.find("Verdict: **certified**"), std::string::npos);
   EXPECT_NE(report.find("sup |F + d|"), std::string::npos);
+  EXPECT_NE(report.find("Approximation errors over the envelope"), std::string::npos);
+  ASSERT_TRUE(cert_->contains("approximation_fits"));
+  EXPECT_FALSE((*cert_)["approximation_fits"]["f"]["contains_minimax"].get<bool>());  // f_M = 2 over this envelope
   EveryEditedFieldIsCaught();
   AnotherConfigIsNotThisCertificate();
   MalformedInputExitsTwo();
@@ -107,9 +115,16 @@ void CheckCli::EveryEditedFieldIsCaught() {
            if (u["part"] == "coupling") u["factor"] = u["failing"].get<double>() * 1.5;
        }},
       {"s_star part", "s_star[]", [](json& j) { j["s_star"][0]["part"] = "both"; }, 2},
+      {"fit bound", "approximation_fits.f.eps[1].upper",
+       [](json& j) { j["approximation_fits"]["f"]["eps"][1]["upper"] = 1.0; }, 1, true},
+      {"fit theta", "approximation_fits.g.theta[0]",
+       [](json& j) { j["approximation_fits"]["g"]["theta"][0][2] = 0.9; }, 1, true},
+      {"fit contains", "approximation_fits.f.contains_minimax",
+       [](json& j) { j["approximation_fits"]["f"]["contains_minimax"] = true; }, 1, true},
+      {"fit term", "approximation_fits.f", [](json& j) { j["approximation_fits"]["f"]["term"] = "g"; }, 2, true},
   };
   for (const auto& e : edits) {
-    const CliResult r = CheckEdited(e.edit);
+    const CliResult r = CheckEdited(e.edit, Certified(), e.keep_fits);
     EXPECT_EQ(r.status, e.status) << e.name << ": " << r.out << r.err;
     EXPECT_NE((r.out + r.err).find(e.field), std::string::npos) << e.name << ": " << r.out << r.err;
   }

@@ -21,11 +21,13 @@
 /// bounds.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "fzlmi/design/envelope.hpp"
+#include "fzlmi/design/envelope_fits.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
 
 namespace fzlmi::design {
@@ -153,6 +155,9 @@ struct EnvelopeCertificate {
   std::vector<PhysicalMargin> margins;
   /// s* diagnostics, one per part of E (empty when not searched).
   std::vector<UncertaintyScale> s_star;
+  /// The approximation fits of f and g over the envelope (informational: the argument
+  /// credits the adaptation with nothing; design/envelope_fits.hpp). Absent when not computed.
+  std::optional<EnvelopeFits> fits;
   int lmi_solves = 0;
   std::vector<std::pair<double, double>> alpha_history;  ///< (alpha, objective) per solve
   // Traceability.
