@@ -194,6 +194,7 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
                 << Joined(recomputed.reasons) << ")\n";
       return kExitNegative;
     }
+    design::AddApproximationFits(setup, &recomputed);  // checked along the runs (premise_fit_f, premise_fit_g)
   }
 
   const certify::EnvelopeVerifier verifier(scenario, recomputed, settings);

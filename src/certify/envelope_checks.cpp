@@ -40,6 +40,12 @@ constexpr CheckInfo kInfo[kEnvelopeCheckCount] = {
     {"premise_fuzzy_estimate", "|f-hat(t)| / f_M"},
     {"premise_g_hat", "max_i max(g-hat_i / g_M,i, g_m,i / g-hat_i), g-hat_i = theta_g,i^T psi_i before the clamp"},
     {"premise_disturbance", "|a(t)| / a0, a = F + d + G D (qdd_r - f-hat) from the run's actual values"},
+    {"premise_fit_f",
+     "max_i |F_i - theta_f,i*^T phi_i(x)| / eps_f,i at the true state (the certificate's approximation fits; "
+     "informational premise)"},
+    {"premise_fit_g",
+     "max_i |g_ii - theta_g,i*^T psi_i(q)| / eps_g,i at the true state (the certificate's approximation fits; "
+     "informational premise)"},
     {"invariant_decrease",
      "(dV1/dt + alpha1 V1) / (beta_a1 |a|^2 / a0^2 + beta_r1 |r|^2 / q0^2), dV1/dt = 2 z^T P1 z-dot from the loop's "
      "derivatives, every t"},
@@ -149,6 +155,7 @@ EnvelopeClaims EnvelopeClaims::From(const design::EnvelopeCertificate& c) {
       k.g_M.size() != k.n)
     throw InputError("verify: the certificate's controller does not fit two joints");
   if (!(k.a0 > 0)) throw InputError("verify: the certificate's a0 must be > 0");
+  k.fits = c.fits;
   return k;
 }
 
@@ -159,6 +166,17 @@ double EnvelopeClaims::UltimateLevel(double v0, double t) const {
 EnvelopeRunChecker::EnvelopeRunChecker(const EnvelopeClaims& claims, const Eigen::VectorXd& z0)
     : claims_(claims), zn_(claims.z_size()) {
   if (z0.size() != zn_) throw InputError("verify: z(0) has the wrong size");
+  if (claims.HasFits()) {
+    const auto& f = claims.fits->f;
+    const auto& g = claims.fits->g;
+    bool fit = claims.bases->joints() == 2 && f.theta.size() == 2 && g.theta.size() == 2 && f.eps.size() == 2 &&
+               g.eps.size() == 2;
+    for (int i = 0; fit && i < 2; ++i)
+      fit = f.theta[static_cast<size_t>(i)].size() == claims.bases->f_rules(i) &&
+            g.theta[static_cast<size_t>(i)].size() == claims.bases->g_rules(i);
+    if (!fit) throw InputError("verify: the certificate's approximation fits do not fit the config's rule bases");
+    fit_values_ = claims.bases->MakeValues();
+  }
   last_.fill(std::numeric_limits<double>::quiet_NaN());
   v2_0_ = z0.dot(claims.ultimate.P * z0);
   const design::internal::ErrorDynamics dyn =
@@ -325,6 +343,23 @@ void EnvelopeRunChecker::Observe(const EnvelopeSample& s) {
   for (int i = 0; i < 2; ++i) gh = std::max({gh, R(s.g_hat_raw(i), k.g_M(i)), R(k.g_m(i), s.g_hat_raw(i))});
   Record(EnvelopeCheck::kPremiseGHat, gh, t);
   Record(EnvelopeCheck::kPremiseDisturbance, R(std::sqrt(a2), k.a0), t);
+  if (k.HasFits()) {
+    // The basis at the true state z = (q1, q2, qd1, qd2) (x is interleaved).
+    const double z[4] = {s.x(0), s.x(2), s.x(1), s.x(3)};
+    k.bases->Evaluate(z, &fit_values_);
+    const auto& fo = k.bases->f_offsets();
+    const auto& go = k.bases->g_offsets();
+    double rf = 0.0, rg = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const size_t j = static_cast<size_t>(i);
+      const double ef = s.F(i) - k.fits->f.theta[j].dot(fit_values_.phi.segment(fo[j], fo[j + 1] - fo[j]));
+      const double eg = s.G(i, i) - k.fits->g.theta[j].dot(fit_values_.psi.segment(go[j], go[j + 1] - go[j]));
+      rf = std::max(rf, R(std::abs(ef), k.fits->f.eps[j].upper));
+      rg = std::max(rg, R(std::abs(eg), k.fits->g.eps[j].upper));
+    }
+    Record(EnvelopeCheck::kPremiseFitF, rf, t);
+    Record(EnvelopeCheck::kPremiseFitG, rg, t);
+  }
 
   // The decrease inequalities, pointwise.
   const bool with_r = k.q0 > 0;

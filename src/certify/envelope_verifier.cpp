@@ -131,6 +131,8 @@ EnvelopeVerifier::EnvelopeVerifier(const sim::Scenario& scenario, const design::
   if (!settings_.IsValid(&why)) throw InputError("verify: " + why);
   claims_ = EnvelopeClaims::From(certificate_);
   claims_.tolerance = settings_.tolerance;
+  // The fits are about the config's rule bases (the scenario's), which the certificate does not hold.
+  if (claims_.fits) claims_.bases = std::make_shared<const fuzzy::FuzzyRuleBases>(scenario_.fuzzy);
   if (certificate_.scale != 1.0)
     throw InputError("verify: the certificate's scale is not 1: it describes no real plant");
   // The loop must be the one the certificate is about (CheckEnvelopeCertificate compares the

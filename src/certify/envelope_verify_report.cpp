@@ -43,6 +43,7 @@ std::string Fmt(double v, const char* f = "%.4g") {
 }
 
 bool Applies(const EnvelopeClaims& c, EnvelopeCheck k) {
+  if (k == EnvelopeCheck::kPremiseFitF || k == EnvelopeCheck::kPremiseFitG) return c.HasFits();
   return k != EnvelopeCheck::kInvariantState || c.loop == design::EnvelopeLoop::kObserver;
 }
 
@@ -70,6 +71,10 @@ std::string Certified(const EnvelopeClaims& c, EnvelopeCheck k) {
     case EnvelopeCheck::kPremiseFuzzyEstimate: return "|f-hat| <= " + Fmt(c.f_M);
     case EnvelopeCheck::kPremiseGHat: return "g-hat_i in [g_m,i, g_M,i]";
     case EnvelopeCheck::kPremiseDisturbance: return "|a| <= " + Fmt(c.a0);
+    case EnvelopeCheck::kPremiseFitF:
+      return c.HasFits() ? "|F_i - theta_f,i*^T phi_i| <= (" + Fmt(c.fits->f.eps[0].upper) + ", " + Fmt(c.fits->f.eps[1].upper) + ")" : "";
+    case EnvelopeCheck::kPremiseFitG:
+      return c.HasFits() ? "|g_ii - theta_g,i*^T psi_i| <= (" + Fmt(c.fits->g.eps[0].upper) + ", " + Fmt(c.fits->g.eps[1].upper) + ")" : "";
     case EnvelopeCheck::kInvariantDecrease:
       return "alpha " + Fmt(c.invariant.alpha) + ", beta_a " + Fmt(c.invariant.beta_a) + ", beta_r " + Fmt(c.invariant.beta_r);
     case EnvelopeCheck::kUltimateDecrease:

@@ -23,19 +23,34 @@ using fzlmi::internal::Ball;
 namespace {
 
 constexpr int kJoints = 2;
-constexpr int kParams = 4;  // m1, m2 + payload, l1, l2
-const char* const kParamNames[kParams] = {"m1", "m2+payload", "l1", "l2"};
+// The parameters a term depends on: m1, m2 + payload, l1, l2, then tau_c's coefficients
+// (F of (2) holds tau_c: F = -M^-1 (c + g + tau_c); d = -M^-1 tau_d is not approximated).
+constexpr int kMassLength = 4;
+constexpr int kParams = 10;
+const char* const kParamNames[kParams] = {"m1",         "m2+payload", "l1",           "l2",           "viscous[0]",
+                                          "viscous[1]", "amplitude[0]", "amplitude[1]", "frequency[0]", "frequency[1]"};
 
 bool IsF(const std::string& term) { return term == "f"; }
 
-// The parameter box (m1, m2 + payload, l1, l2) of the envelope, ends rounded outward.
-void ParameterBox(const OperatingEnvelope& env, double lo[kParams], double hi[kParams]) {
+bool HasTauC(const OperatingEnvelope& env) { return robot::HasTauC(env.parameters.uncertainty); }
+
+// The parameter box of a term, ends rounded outward. g depends on the masses and lengths
+// only, f on tau_c's coefficients too when tau_c acts: the others are held at their centres
+// (a point dimension, never split; the term does not depend on it).
+void ParameterBox(const OperatingEnvelope& env, bool f, double lo[kParams], double hi[kParams]) {
   const auto& p = env.parameters;
   lo[0] = p.m1.lo, hi[0] = p.m1.hi;
   lo[1] = (Ball(p.m2.lo) + Ball(p.payload.lo)).Lower();
   hi[1] = (Ball(p.m2.hi) + Ball(p.payload.hi)).Upper();
   lo[2] = p.l1.lo, hi[2] = p.l1.hi;
   lo[3] = p.l2.lo, hi[3] = p.l2.hi;
+  const robot::Interval* tau_c[6] = {&p.viscous[0],   &p.viscous[1],   &p.amplitude[0],
+                                     &p.amplitude[1], &p.frequency[0], &p.frequency[1]};
+  const bool acts = f && HasTauC(env);
+  for (int d = 0; d < 6; ++d) {
+    lo[kMassLength + d] = acts ? tau_c[d]->lo : tau_c[d]->Mid();
+    hi[kMassLength + d] = acts ? tau_c[d]->hi : tau_c[d]->Mid();
+  }
 }
 
 // The state box of a term: f over (q, qd), g over q (FuzzyRuleBases' variable order).
@@ -46,26 +61,31 @@ void StateBox(const OperatingEnvelope& env, bool f, std::vector<double>* lo, std
 }
 
 template <class S>
-robot::internal::TwoLinkParams<S> Params(const OperatingEnvelope& env, const S p[kParams]) {
+robot::internal::TwoLinkParams<S> Params(const OperatingEnvelope& env, bool f, const S p[kParams]) {
   robot::internal::TwoLinkParams<S> t;
   t.variant = env.parameters.variant;
-  t.uncertainty = robot::UncertaintySelection::kNone;  // f is F = -M^-1 (c + g): d is not approximated
+  t.uncertainty = f && HasTauC(env) ? robot::UncertaintySelection::kTauC : robot::UncertaintySelection::kNone;
   t.gravity = env.parameters.gravity;
   t.m1 = p[0];
   t.m2 = p[1];
   t.payload = S(0.0);
   t.l1 = p[2];
   t.l2 = p[3];
+  for (int i = 0; i < 2; ++i) {
+    t.viscous[i] = p[kMassLength + i];
+    t.amplitude[i] = p[kMassLength + 2 + i];
+    t.frequency[i] = p[kMassLength + 4 + i];
+  }
   return t;
 }
 
 // The model's term at a state (q, qd) and parameters, as S.
 template <class S>
 S ModelTerm(const OperatingEnvelope& env, bool f, int joint, const S* state, const S p[kParams]) {
-  robot::internal::TwoLinkParams<S> t = Params(env, p);
+  robot::internal::TwoLinkParams<S> t = Params(env, f, p);
   robot::internal::TwoLinkTerms<S> terms;
   if (f) {
-    t.drift_only = true;
+    t.drift_only = true;  // with tau_d off, F + d of the terms is F
     robot::internal::EvaluateTerms(t, state, state + kJoints, &terms);
     return terms.drift[joint];
   }
@@ -134,28 +154,22 @@ Ball FitError(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& bases, 
   return y - Approximation(bases, f, joint, theta, z);
 }
 
-// Parameter points of the fit: the vertices of the box (a point dimension once) and its centre.
-std::vector<std::array<double, kParams>> ParameterPoints(const OperatingEnvelope& env) {
+// Parameter points of the fit: the box's centre and, for every dimension that is not a
+// point, its two ends with the others at the centre (2 k + 1 points for k wide dimensions; the
+// fit is a minimax on samples, the enclosure afterwards covers the whole box).
+std::vector<std::array<double, kParams>> ParameterPoints(const OperatingEnvelope& env, bool f) {
   double lo[kParams], hi[kParams];
-  ParameterBox(env, lo, hi);
-  std::vector<std::array<double, kParams>> pts(1);
+  ParameterBox(env, f, lo, hi);
+  std::array<double, kParams> c{};
+  for (int d = 0; d < kParams; ++d) c[d] = lo[d] == hi[d] ? lo[d] : 0.5 * (lo[d] + hi[d]);
+  std::vector<std::array<double, kParams>> pts{c};
   for (int d = 0; d < kParams; ++d) {
-    std::vector<std::array<double, kParams>> next;
-    for (const auto& p : pts) {
-      auto a = p;
-      a[d] = lo[d];
-      next.push_back(a);
-      if (hi[d] > lo[d]) {
-        a[d] = hi[d];
-        next.push_back(a);
-      }
+    if (!(hi[d] > lo[d])) continue;
+    for (double v : {lo[d], hi[d]}) {
+      auto a = c;
+      a[d] = v;
+      pts.push_back(a);
     }
-    pts = std::move(next);
-  }
-  if (pts.size() > 1) {
-    std::array<double, kParams> c{};
-    for (int d = 0; d < kParams; ++d) c[d] = 0.5 * (lo[d] + hi[d]);
-    pts.push_back(c);
   }
   return pts;
 }
@@ -169,7 +183,7 @@ std::vector<internal::FitSamples> Samples(const OperatingEnvelope& env, const fu
   const Eigen::VectorXd slo = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
   const Eigen::VectorXd shi = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
   const std::vector<Eigen::VectorXd> states = RegionGrid(slo, shi, count);
-  const auto params = ParameterPoints(env);
+  const auto params = ParameterPoints(env, f);
   const size_t total = states.size() * params.size();
   std::vector<internal::FitSamples> out(kJoints);
   const auto& off = f ? bases.f_offsets() : bases.g_offsets();
@@ -209,7 +223,7 @@ FitErrorBound Enclose(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases&
   if (f)
     for (int i = 0; i < env.n; ++i) names.push_back(std::string("qd").append(std::to_string(i + 1)));
   double plo[kParams], phi[kParams];
-  ParameterBox(env, plo, phi);
+  ParameterBox(env, f, plo, phi);
   for (int d = 0; d < kParams; ++d) lo.push_back(plo[d]), hi.push_back(phi[d]), names.push_back(kParamNames[d]);
   const internal::AbsMaxResult r = internal::SupAbs(
       lo, hi, [&](const std::vector<Ball>& x) { return FitError(env, bases, f, joint, theta, x); }, o.relative_gap,
@@ -396,8 +410,8 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     if (e) std::rethrow_exception(e);
   for (size_t k = 0; k < jobs.size(); ++k) jobs[k].t->eps.push_back(bounds[k]);
   std::ostringstream m;
-  m << "minimax fits on a grid of " << o.samples << " points per state variable times the parameter box's vertices "
-    << "and centre (f: " << fits.f.samples << ", g: " << fits.g.samples << " samples per joint; LP/SOCP by the LMI core), "
+  m << "minimax fits on a grid of " << o.samples << " points per state variable times the parameter box's centre "
+    << "and the ends of each of its axes (f: " << fits.f.samples << ", g: " << fits.g.samples << " samples per joint; LP/SOCP by the LMI core), "
     << "theta in the projection set; the error of the fitted theta enclosed over the whole envelope box (states and "
     << "parameters) by branch and bound in Arb ball arithmetic (relative gap " << o.relative_gap << ", at most "
     << o.max_boxes << " boxes per joint)";

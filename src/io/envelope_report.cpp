@@ -115,7 +115,7 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
   if (c.fits) {
     const design::EnvelopeFits& f = *c.fits;
     r << "## Approximation errors over the envelope (informational, not part of the verdict)\n\n"
-         "The best fuzzy approximations of F = -M^-1 (c + g) and of g_ii = [M^-1(q)]_ii over the envelope's states and "
+         "The best fuzzy approximations of F = -M^-1 (c + g + tau_c) and of g_ii = [M^-1(q)]_ii over the envelope's states and "
          "parameter box, with Theta* in the controller's projection sets (Assumption 1 and (7) of the paper, computed). "
          "The certificate does not use them: (E2) credits the adaptation with nothing. "
       << f.method << ".\n\n| system | joint | projection set | error on the samples | enclosed sup (attained >=) | "

@@ -38,6 +38,11 @@ OperatingEnvelope Envelope() {
   e.parameters.l1 = {0.99, 1.01};
   e.parameters.l2 = {0.99, 1.01};
   e.parameters.payload = {0.0, 0.05};
+  e.parameters.uncertainty = robot::UncertaintySelection::kBoth;  // section 5's tau_c (in F) and tau_d (in d)
+  for (int i = 0; i < 2; ++i) {
+    e.parameters.viscous[i] = {0.9 * e.parameters.viscous[i].lo, 1.1 * e.parameters.viscous[i].hi};
+    e.parameters.amplitude[i] = {0.9 * e.parameters.amplitude[i].lo, 1.1 * e.parameters.amplitude[i].hi};
+  }
   return e;
 }
 
@@ -72,6 +77,12 @@ double ModelAt(const std::string& term, int joint, const Eigen::VectorXd& x) {
   a.l1 = x(s + 2);
   a.l2 = x(s + 3);
   a.uncertainty = robot::UncertaintySelection::kNone;
+  if (term == "f") {
+    a.uncertainty = robot::UncertaintySelection::kTauC;  // F of (2) holds tau_c
+    a.viscous = Eigen::Vector2d(x(s + 4), x(s + 5));
+    a.amplitude = Eigen::Vector2d(x(s + 6), x(s + 7));
+    a.frequency = Eigen::Vector2d(x(s + 8), x(s + 9));
+  }
   const robot::TwoLinkArm arm(a);
   const robot::TwoLinkArm::Vec q(x(0), x(1));
   robot::TwoLinkArm::Mat M;
@@ -79,10 +90,9 @@ double ModelAt(const std::string& term, int joint, const Eigen::VectorXd& x) {
   const Eigen::Matrix2d G = M.inverse();
   if (term == "g") return G(joint, joint);
   const robot::TwoLinkArm::Vec qd(x(2), x(3));
-  robot::TwoLinkArm::Vec c, g;
-  arm.Coriolis(q, qd, &c);
-  arm.Gravity(q, &g);
-  return -(G * (c + g))(joint);
+  robot::ModelTerms<2> t;
+  arm.Evaluate(q, qd, &t);
+  return t.F(joint);
 }
 
 double Approx(const std::string& term, int joint, const Eigen::VectorXd& theta, const Eigen::VectorXd& x) {
@@ -175,11 +185,14 @@ TEST(EnvelopeFits, EnclosuresContainDenseSamplesAndHighPrecisionValues) {
     ASSERT_EQ(t->theta.size(), 2u);
     ASSERT_EQ(t->eps.size(), 2u);
     const bool f = t->term == "f";
-    Eigen::VectorXd lo(f ? 8 : 6), hi(f ? 8 : 6);
+    Eigen::VectorXd lo(f ? 14 : 12), hi(f ? 14 : 12);
+    // The parameters tau_c's coefficients last (g does not depend on them: their centres).
     if (f)
-      lo << -0.5, -0.5, -4, -4, 0.98, 0.98, 0.99, 0.99, hi << 0.5, 0.5, 4, 4, 1.02, 1.07, 1.01, 1.01;
+      lo << -0.5, -0.5, -4, -4, 0.98, 0.98, 0.99, 0.99, 0.9, 1.08, 9, 4.5, 3, 2,
+          hi << 0.5, 0.5, 4, 4, 1.02, 1.07, 1.01, 1.01, 1.1, 1.32, 11, 5.5, 3, 2;
     else
-      lo << -0.5, -0.5, 0.98, 0.98, 0.99, 0.99, hi << 0.5, 0.5, 1.02, 1.07, 1.01, 1.01;
+      lo << -0.5, -0.5, 0.98, 0.98, 0.99, 0.99, 1, 1.2, 10, 5, 3, 2,
+          hi << 0.5, 0.5, 1.02, 1.07, 1.01, 1.01, 1, 1.2, 10, 5, 3, 2;
     for (int i = 0; i < 2; ++i) {
       const FitErrorBound& b = t->eps[i];
       EXPECT_LE(b.lower, b.upper);

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <sys/resource.h>
+
+#include <cmath>
 #include <cstring>
 
 #include "fzlmi/core/error.hpp"
@@ -106,6 +109,46 @@ TEST(BarrierSolver, LinearProgramInDiagonalBlocks) {
   EXPECT_NEAR(res.x[1], 1.2, 1e-7);
   EXPECT_NEAR(res.summary.primal_objective, -2.8, 1e-7);
   EXPECT_EQ(res.slack.back().cols(), 1);  // diagonal blocks come back as columns
+}
+
+// An LP block of 60,000 rows (the minimax line fit of 30,000 points, the shape of the
+// envelope fits): its scratch is the block's diagonal, not its square (which would be 29 GB
+// per matrix). The peak resident size grows by far less than one square would take.
+TEST(BarrierSolver, ALargeLpBlockNeedsNoSquareScratch) {
+  const int points = 30000;
+  SdpProblem p;
+  p.num_vars = 3;  // (a, b, t): minimise t s.t. |y_k - a s_k - b| <= t
+  p.c = Eigen::Vector3d(0, 0, 1);
+  SdpBlock lp;
+  lp.diagonal = true;
+  lp.size = 2 * points;
+  BlockCoefficient f0, ca, cb, ct;
+  f0.var = 0, ca.var = 1, cb.var = 2, ct.var = 3;
+  for (int k = 0; k < points; ++k) {
+    const double s = -1.0 + 2.0 * k / (points - 1);
+    const double y = 0.5 + 2.0 * s + 0.1 * std::sin(40.0 * s);  // best line: 0.5 + 2 s, error ~0.1
+    for (int sign : {+1, -1}) {
+      const int r = 2 * k + (sign > 0 ? 0 : 1);
+      ca.entries.push_back({r, r, sign * s});  // sign (a s + b - y) + t >= 0
+      cb.entries.push_back({r, r, sign * 1.0});
+      ct.entries.push_back({r, r, 1.0});
+      f0.entries.push_back({r, r, sign * y});
+    }
+  }
+  lp.coefficients = {f0, ca, cb, ct};
+  p.blocks.push_back(std::move(lp));
+  struct rusage before {};
+  getrusage(RUSAGE_SELF, &before);
+  const auto res = BarrierSolver().Solve(p, SolveMode::kMinimiseObjective);
+  struct rusage after {};
+  getrusage(RUSAGE_SELF, &after);
+  ASSERT_TRUE(res.summary.status == SolverStatus::kOptimal || res.summary.status == SolverStatus::kOptimalInaccurate)
+      << res.summary.FullReport();
+  EXPECT_NEAR(res.x[0], 2.0, 1e-2);
+  EXPECT_NEAR(res.x[1], 0.5, 1e-2);
+  EXPECT_NEAR(res.x[2], 0.1, 1e-2);
+  EXPECT_EQ(res.slack.back().rows(), 2 * points);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 1L << 20);  // KiB: under 1 GiB (a square: 29 GiB)
 }
 
 TEST(BarrierSolver, MaxDetWithLinearCostIsTheInverse) {

@@ -22,6 +22,9 @@
 ///    `premise_g_hat` max_i max(g-hat_i / g_M,i, g_m,i / g-hat_i) (the raw theta_g,i^T psi_i,
 ///    before the control law's clamp), `premise_disturbance` |a| / a0 with
 ///    a = F + d + G D (qdd_r - f-hat), D = diag(1/g-hat_i) (the clamped g-hat the law divides by);
+///    when the certificate states its approximation fits (informational, design/envelope_fits.hpp):
+///    `premise_fit_f` max_i |F_i - theta_f,i*^T phi_i(x)| / eps_f,i and `premise_fit_g`
+///    max_i |g_ii - theta_g,i*^T psi_i(q)| / eps_g,i at the true state, eps the enclosed sups;
 ///  - the decrease inequalities, pointwise: `invariant_decrease` and `ultimate_decrease`,
 ///    (dV/dt + alpha V) / (beta_a |a|^2 / a0^2 + beta_r |r|^2 / q0^2) with dV/dt = 2 z^T P z-dot
 ///    and z-dot from the loop's own derivatives (x-dot, x-hat-dot and the reference's), never
@@ -34,6 +37,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fzlmi/certify/checks.hpp"
@@ -62,10 +66,12 @@ enum class EnvelopeCheck {
   kPremiseFuzzyEstimate,
   kPremiseGHat,
   kPremiseDisturbance,
+  kPremiseFitF,
+  kPremiseFitG,
   kInvariantDecrease,
   kUltimateDecrease,
 };
-inline constexpr int kEnvelopeCheckCount = 22;
+inline constexpr int kEnvelopeCheckCount = 24;
 /// "invariant_set", ..., "ultimate_decrease" (the names above).
 const char* ToString(EnvelopeCheck c);
 EnvelopeCheck EnvelopeCheckFromIndex(int i);
@@ -88,6 +94,12 @@ struct EnvelopeClaims {
   double drift = 0.0;                     ///< the `drift` premise: sup |F + d|
   double input_gain_norm = 0.0;           ///< the `input_gain_norm` premise: sup |G D|_2
   Eigen::MatrixXd K, L;                   ///< gains (n x 2): the observer's L for x-hat-dot
+  /// The certificate's approximation fits (absent: the fit checks do not apply), and the
+  /// rule bases they are about (the config's: set by the caller, e.g. EnvelopeVerifier).
+  std::optional<design::EnvelopeFits> fits;
+  std::shared_ptr<const fuzzy::FuzzyRuleBases> bases;
+  /// The fit checks apply: fits and bases are both there.
+  bool HasFits() const { return fits.has_value() && bases != nullptr; }
   /// Relative tolerance of every comparison (rounding of the integrator and of the checks).
   double tolerance = 1e-9;
 
@@ -153,6 +165,7 @@ class EnvelopeRunChecker {
   std::array<CheckWorst, kEnvelopeCheckCount> worst_{};
   std::array<double, kEnvelopeCheckCount> last_{};
   ModelResidual residual_;
+  fuzzy::FuzzyRuleBases::Values fit_values_;  // the fit checks' basis values (preallocated)
 };
 
 /// |x - mid| / radius of [lo, hi] (0 inside at the centre, 1 at an end; a point interval:

@@ -4,12 +4,12 @@
 /// envelope, with Theta* constrained to the projection sets (Assumption 1 and (7) of the
 /// paper, computed instead of assumed):
 ///
-///   f: F_i(x) = [-M^-1 (c + g)]_i ~ theta_f,i^T phi_i(x),  Theta_f in |Theta_f|_F <= f_M (11);
+///   f: F_i(x) = [-M^-1 (c + g + tau_c)]_i ~ theta_f,i^T phi_i(x),  |Theta_f|_F <= f_M (11);
 ///   g: g_ii(q) = [M^-1(q)]_ii     ~ theta_g,i^T psi_i(q),  theta_g,i in [g_m,i, g_M,i] (12), (14),
 ///
-/// over the envelope's position box, velocity box and robot-parameter box (one Theta* for
-/// every plant of the box, as (7) needs). The disturbances d are not part of f: they enter
-/// omega = eps + d (8).
+/// over the envelope's position box, velocity box and parameter box (masses, lengths, payload
+/// and tau_c's coefficients: one Theta* for every plant of the box, as (7) needs). F is (2)'s:
+/// it holds tau_c; d = -M^-1 tau_d is not part of f, it enters omega = eps + d (8).
 ///
 /// Informational: the envelope argument ((E2) of docs/derivation.md) credits the adaptation
 /// with nothing, so the verdict does not use these. They say how well the paper's structure
@@ -17,7 +17,7 @@
 /// contain a minimax Theta* (a named finding with the bound that would).
 ///
 /// How: the constrained minimax fit on samples (a state grid times the parameter box's
-/// vertices and centre; an SOCP for f, an LP per joint for g, solved by the LMI core); the
+/// centre and the ends of its axes; an SOCP for f, an LP per joint for g, solved by the LMI core); the
 /// same fit without the projection set; if the constrained one is worse, the smallest
 /// projection set that reaches the unconstrained error (the bound that would meet it). The
 /// error of the fitted theta is then enclosed over the whole box (states and parameters) by
@@ -41,7 +41,7 @@ struct FitErrorBound {
   double lower = 0.0;  ///< attained at `witness` (rounded down)
   double upper = 0.0;  ///< valid at every point of the box (ball arithmetic)
   /// The point of `lower`: the state (q_1..q_n, qd_1..qd_n; g: positions only) then the
-  /// parameters (m1, m2 + payload, l1, l2).
+  /// parameters (m1, m2 + payload, l1, l2, viscous[0..1], amplitude[0..1], frequency[0..1]).
   Eigen::VectorXd witness;
   int boxes = 0;
   bool converged = false;  ///< the relative gap was reached within the budget
@@ -78,7 +78,7 @@ struct EnvelopeFits {
 /// Options of FitOverEnvelope (config `certify.fits`, docs/config.md).
 struct EnvelopeFitOptions {
   /// Samples per state variable of the fit grid (positions and velocities, both ends
-  /// included), times the parameter box's vertices and its centre.
+  /// included), times the parameter box's centre and the two ends of each of its axes.
   int samples = 4;
   /// Branch and bound of each joint's error: stop at (upper - lower) <= relative_gap upper,
   /// or after max_boxes evaluations (the upper bound stays valid; converged says which).
@@ -105,7 +105,7 @@ std::vector<std::string> FitFindings(const EnvelopeFits& fits, const ControllerB
 
 namespace internal {
 /// The fit error y_i - theta_i^T b_i of one joint at one point (the state, q then qd, and the
-/// parameters m1, m2 + payload, l1, l2), evaluated in balls at `bits` of precision: what the
+/// ten parameters of FitErrorBound::witness), evaluated in balls at `bits` of precision: what the
 /// enclosure bounds (tests compare it with dense sampling and higher precision).
 /// Returns [lower, upper] of the ball.
 std::pair<double, double> FitErrorAt(const OperatingEnvelope& envelope, const fuzzy::FuzzyRuleBases& bases,

@@ -1,6 +1,6 @@
 #pragma once
 // The shipped certified example (data/two_link_certified.yaml, sf_envelope) and its
-// certificate, for the envelope campaign's tests. Certifying takes about 10 s, and ctest runs
+// certificate (with its approximation fits), for the envelope campaign's tests. Certifying takes about 10 s, and ctest runs
 // every test in a process of its own, so the certificate.json is cached in the temporary
 // folder under the config's digest. The cache is only an input: every use checks it against
 // the config (design::CheckEnvelopeCertificate, as `fzlmi verify` does) and certifies afresh
@@ -39,6 +39,7 @@ inline ShippedCertificate LoadShippedCertificate() {
   auto holds = [&](const std::string& text) {
     try {
       const design::EnvelopeCertificate claimed = io::EnvelopeCertificateFromJson(text, out.file.string());
+      if (!claimed.fits) return false;  // the campaign checks the fits' premises too
       design::EnvelopeCheckResult r = design::CheckEnvelopeCertificate(claimed, setup, sha);
       if (!r.Holds()) return false;
       out.recomputed = std::move(r.recomputed);
@@ -54,6 +55,7 @@ inline ShippedCertificate LoadShippedCertificate() {
     if (in && holds(ss.str())) return out;
   }
   design::EnvelopeCertificate cert = design::CertifyEnvelope(setup.envelope, setup.controller, setup.options);
+  design::AddApproximationFits(setup, &cert);
   cert.config_sha256 = sha;
   const std::string text = io::EnvelopeCertificateToJson(cert);
   const fs::path tmp = out.file.string() + ".tmp" + std::to_string(::getpid());
