@@ -66,16 +66,48 @@ void StagedOutput::WriteText(const std::string& name, const std::string& text) {
 }
 
 void StagedOutput::Commit() {
+  // All or nothing: every member checked first; files already in place moved aside; then
+  // every rename, undone (new files removed, old ones restored) if any of them fails.
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;
     if (!fs::exists(tmp, ec)) {
       throw InputError("output file '" + final_path.string() + "': was staged but never written");
     }
+    if (fs::is_directory(final_path, ec)) {
+      throw InputError("output file '" + final_path.string() + "': a folder of that name is in the way");
+    }
+  }
+  std::vector<std::pair<fs::path, fs::path>> aside;  // (backup, final) of the files replaced
+  std::vector<fs::path> placed;
+  auto undo = [&]() {
+    std::error_code ec;
+    for (const auto& p : placed) fs::remove(p, ec);
+    for (const auto& [backup, final_path] : aside) fs::rename(backup, final_path, ec);
+  };
+  for (const auto& [tmp, final_path] : staged_) {
+    std::error_code ec;
+    if (!fs::exists(final_path, ec)) continue;
+    const fs::path backup = dir_ / TempName(final_path.filename().string() + ".old");
+    fs::rename(final_path, backup, ec);
+    if (ec) {
+      undo();
+      throw InputError("output file '" + final_path.string() + "': cannot replace the existing file (" + ec.message() + ")");
+    }
+    aside.emplace_back(backup, final_path);
   }
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;
     fs::rename(tmp, final_path, ec);
-    if (ec) throw InputError("output file '" + final_path.string() + "': cannot rename into place (" + ec.message() + ")");
+    if (ec) {
+      undo();
+      throw InputError("output file '" + final_path.string() + "': cannot rename into place (" + ec.message() +
+                       "); nothing of the set was written");
+    }
+    placed.push_back(final_path);
+  }
+  for (const auto& [backup, final_path] : aside) {
+    std::error_code ec;
+    fs::remove(backup, ec);
   }
   committed_ = true;
 }
