@@ -7,6 +7,7 @@
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "minimax_fit.hpp"
 
 namespace fzlmi::design {
 
@@ -36,23 +37,8 @@ Sample Evaluate(const robot::Manipulator& model, const fuzzy::FuzzyRuleBases& ba
   return s;
 }
 
-void AddDiagonalEntry(lmi::SdpBlock* b, int var, int row, double v) {
-  if (v == 0.0) return;
-  for (auto& c : b->coefficients)
-    if (c.var == var) {
-      c.entries.push_back({row, row, v});
-      return;
-    }
-  lmi::BlockCoefficient c;
-  c.var = var;
-  c.entries.push_back({row, row, v});
-  b->coefficients.push_back(std::move(c));
-}
-
-void SortCoefficients(lmi::SdpBlock* b) {
-  std::sort(b->coefficients.begin(), b->coefficients.end(),
-            [](const lmi::BlockCoefficient& a, const lmi::BlockCoefficient& c) { return a.var < c.var; });
-}
+using internal::AddDiagonalEntry;  // (minimax_fit.hpp: one copy of the LP-row helpers)
+using internal::SortCoefficients;
 
 struct FitProblem {
   // Which joints the problem holds, the offset of each one's theta in x, and e's index.

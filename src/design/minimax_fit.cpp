@@ -173,8 +173,10 @@ double MaxSampleError(const FitSamples& s, const Eigen::VectorXd& theta, int* wh
   return m;
 }
 
-FitSolution SolveMinimaxFit(const std::vector<FitSamples>& samples, const FitSetSpec& set,
-                            const lmi::BarrierSolverOptions& solver, const Eigen::VectorXd& weight) {
+namespace {
+
+FitSolution SolveMinimaxFitAll(const std::vector<FitSamples>& samples, const FitSetSpec& set,
+                               const lmi::BarrierSolverOptions& solver, const Eigen::VectorXd& weight) {
   ValidateSet(set, samples.size());
   if (weight.size() != 0 &&
       (weight.size() != static_cast<Eigen::Index>(samples.size()) || !weight.allFinite() || !(weight.minCoeff() > 0.0)))
@@ -216,8 +218,8 @@ FitSolution SolveMinimaxFit(const std::vector<FitSamples>& samples, const FitSet
   return out;
 }
 
-FitSolution SolveSmallestSet(const std::vector<FitSamples>& samples, const Eigen::VectorXd& cap, const FitSetSpec& set,
-                             const lmi::BarrierSolverOptions& solver) {
+FitSolution SolveSmallestSetAll(const std::vector<FitSamples>& samples, const Eigen::VectorXd& cap,
+                                const FitSetSpec& set, const lmi::BarrierSolverOptions& solver) {
   ValidateSet(set, samples.size());
   if (set.set == FitSet::kFree) throw InputError("minimax fit: the smallest set needs a ball or boxes");
   if (cap.size() != static_cast<Eigen::Index>(samples.size()) || !(cap.minCoeff() >= 0.0) || !cap.allFinite())
@@ -280,6 +282,114 @@ FitSolution SolveSmallestSet(const std::vector<FitSamples>& samples, const Eigen
   out.status = r.summary.status;
   out.iterations = r.summary.iterations;
   return out;
+}
+
+// Row generation (cutting planes, as column generation on the dual LP): solve on a subset of
+// the samples, add the samples the answer violates, repeat. An answer that violates no sample
+// is the answer on all of them: the subset's optimum is <= the whole set's, and the answer is
+// feasible for the whole set. `limit(i, sol)` is the error joint i may have at the answer.
+constexpr size_t kFirstRows = 512;   // samples per joint in the first subset (spread evenly)
+constexpr size_t kAddedRows = 256;   // most violated samples added per joint and round
+constexpr int kMaxRounds = 30;       // then the whole set is solved
+
+template <class Solve, class Limit>
+FitSolution WithRowGeneration(const std::vector<FitSamples>& samples, const Solve& solve, const Limit& limit) {
+  std::vector<std::vector<Eigen::Index>> rows(samples.size());
+  std::vector<std::vector<char>> in(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Index n = samples[i].y.size();
+    in[i].assign(static_cast<size_t>(n), 0);
+    const Eigen::Index stride = std::max<Eigen::Index>(1, n / static_cast<Eigen::Index>(kFirstRows));
+    auto add = [&](Eigen::Index k) {
+      if (!in[i][static_cast<size_t>(k)]) in[i][static_cast<size_t>(k)] = 1, rows[i].push_back(k);
+    };
+    for (Eigen::Index k = 0; k < n; k += stride) add(k);
+    Eigen::Index kmax = 0, kmin = 0;
+    samples[i].y.maxCoeff(&kmax);
+    samples[i].y.minCoeff(&kmin);
+    add(kmax);
+    add(kmin);
+  }
+  int iterations = 0;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    bool all = true;
+    std::vector<FitSamples> sub(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) {
+      all = all && rows[i].size() == static_cast<size_t>(samples[i].y.size());
+      std::sort(rows[i].begin(), rows[i].end());
+      sub[i].y.resize(static_cast<Eigen::Index>(rows[i].size()));
+      sub[i].basis.resize(static_cast<Eigen::Index>(rows[i].size()), samples[i].basis.cols());
+      for (size_t r = 0; r < rows[i].size(); ++r) {
+        sub[i].y(static_cast<Eigen::Index>(r)) = samples[i].y(rows[i][r]);
+        sub[i].basis.row(static_cast<Eigen::Index>(r)) = samples[i].basis.row(rows[i][r]);
+      }
+    }
+    FitSolution sol = solve(all ? samples : sub);
+    iterations += sol.iterations;
+    sol.iterations = iterations;
+    if (all) return sol;
+    bool violated = false;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double bound = limit(i, sub[i], sol);
+      const Eigen::VectorXd err = (samples[i].y - samples[i].basis * sol.theta[i]).cwiseAbs();
+      std::vector<std::pair<double, Eigen::Index>> over;
+      for (Eigen::Index k = 0; k < err.size(); ++k)
+        if (!in[i][static_cast<size_t>(k)] && err(k) > bound) over.emplace_back(err(k) - bound, k);
+      if (over.empty()) continue;
+      violated = true;
+      const size_t take = std::min(over.size(), kAddedRows);
+      std::partial_sort(over.begin(), over.begin() + static_cast<std::ptrdiff_t>(take), over.end(),
+                        [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+      for (size_t j = 0; j < take; ++j) in[i][static_cast<size_t>(over[j].second)] = 1, rows[i].push_back(over[j].second);
+    }
+    if (!violated) return sol;
+  }
+  FitSolution sol = solve(samples);
+  sol.iterations += iterations;
+  return sol;
+}
+
+// Slack of the violation test, relative: an interior-point answer meets its rows to rounding.
+constexpr double kRowSlack = 1e-9;
+
+}  // namespace
+
+FitSolution SolveMinimaxFit(const std::vector<FitSamples>& samples, const FitSetSpec& set,
+                            const lmi::BarrierSolverOptions& solver, const Eigen::VectorXd& weight) {
+  ValidateSet(set, samples.size());
+  MakeLayout(samples);  // validates the samples
+  if (weight.size() != 0 &&
+      (weight.size() != static_cast<Eigen::Index>(samples.size()) || !weight.allFinite() || !(weight.minCoeff() > 0.0)))
+    throw InputError("minimax fit: one weight > 0 per joint");
+  // The answer's t on the subset, from theta itself: max_i max_k |err_ik| / w_i.
+  double t = 0.0;
+  return WithRowGeneration(
+      samples, [&](const std::vector<FitSamples>& s) {
+        FitSolution sol = SolveMinimaxFitAll(s, set, solver, weight);
+        t = 0.0;
+        for (size_t i = 0; i < s.size(); ++i)
+          t = std::max(t, MaxSampleError(s[i], sol.theta[i]) / (weight.size() ? weight(static_cast<Eigen::Index>(i)) : 1.0));
+        return sol;
+      },
+      [&](size_t i, const FitSamples&, const FitSolution&) {
+        const double w = weight.size() ? weight(static_cast<Eigen::Index>(i)) : 1.0;
+        return w * t * (1.0 + kRowSlack);
+      });
+}
+
+FitSolution SolveSmallestSet(const std::vector<FitSamples>& samples, const Eigen::VectorXd& cap, const FitSetSpec& set,
+                             const lmi::BarrierSolverOptions& solver) {
+  ValidateSet(set, samples.size());
+  if (set.set == FitSet::kFree) throw InputError("minimax fit: the smallest set needs a ball or boxes");
+  if (cap.size() != static_cast<Eigen::Index>(samples.size()) || !(cap.minCoeff() >= 0.0) || !cap.allFinite())
+    throw InputError("minimax fit: one error cap >= 0 per joint");
+  MakeLayout(samples);
+  return WithRowGeneration(
+      samples, [&](const std::vector<FitSamples>& s) { return SolveSmallestSetAll(s, cap, set, solver); },
+      [&](size_t i, const FitSamples& sub, const FitSolution& sol) {
+        // The caps as the subset's answer meets them (an interior point meets them to rounding).
+        return std::max(cap(static_cast<Eigen::Index>(i)), MaxSampleError(sub, sol.theta[i])) * (1.0 + kRowSlack);
+      });
 }
 
 }  // namespace fzlmi::design::internal

@@ -129,6 +129,46 @@ TEST(MinimaxFit, RecoversAnExactFitAndRespectsTheBall) {
   EXPECT_NEAR(need.radius, theta0.norm(), 1e-3);
 }
 
+// Many samples: the fit is solved by row generation (a subset, then the samples it violates);
+// its answer is the minimax over all of them. y = 0.5 + 2 s + 0.1 sin(40 s) on [-1, 1]: the best
+// line is 0.5 + 2 s with error 0.1 (the sine equioscillates), within the samples' resolution.
+TEST(MinimaxFit, RowGenerationReachesTheMinimaxOfEverySample) {
+  internal::FitSamples s;
+  const int n = 6000;
+  s.basis.resize(n, 2);
+  s.y.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double x = -1.0 + 2.0 * k / (n - 1);
+    s.basis.row(k) << 1.0, x;
+    s.y(k) = 0.5 + 2.0 * x + 0.1 * std::sin(40.0 * x);
+  }
+  internal::FitSetSpec free;
+  free.set = internal::FitSet::kFree;
+  free.free_bound = 100;
+  const auto f = internal::SolveMinimaxFit({s}, free, {});
+  const double e = internal::MaxSampleError(s, f.theta[0]);
+  EXPECT_LE(e, 0.1 * (1 + 1e-6));
+  EXPECT_GE(e, 0.1 * (1 - 1e-4));
+  EXPECT_NEAR(f.theta[0](0), 0.5, 1e-3);
+  EXPECT_NEAR(f.theta[0](1), 2.0, 1e-3);
+  // Inside a box that excludes the slope, the fit is the best line with slope 1.5.
+  internal::FitSetSpec box;
+  box.set = internal::FitSet::kBox;
+  box.lo = Eigen::VectorXd::Constant(1, -1.5);
+  box.hi = Eigen::VectorXd::Constant(1, 1.5);
+  const auto b = internal::SolveMinimaxFit({s}, box, {});
+  EXPECT_LE(b.theta[0].maxCoeff(), 1.5);
+  // The slope sits on its bound (the true one is 2); the best offset by brute force over a fine grid.
+  double brute = INFINITY;
+  for (int j = 0; j <= 20000; ++j) {
+    Eigen::Vector2d th(0.4 + 1e-5 * j, 1.5);
+    brute = std::min(brute, internal::MaxSampleError(s, th));
+  }
+  EXPECT_NEAR(b.theta[0](1), 1.5, 1e-6);
+  EXPECT_LE(internal::MaxSampleError(s, b.theta[0]), brute * (1 + 1e-6));
+  EXPECT_GE(internal::MaxSampleError(s, b.theta[0]), brute - 1e-5);
+}
+
 TEST(MinimaxFit, SmallestBoxesEnlargeOnlyWhatTheFitNeeds) {
   internal::FitSamples s;
   s.basis = Eigen::MatrixXd::Identity(2, 2);
