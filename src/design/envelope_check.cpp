@@ -103,34 +103,59 @@ void CompareClaim(Comparer& c, const std::string& name, const EllipsoidClaim& a,
   c.Num(name + ".blocks", a.blocks, b.blocks, 0);
 }
 
-void CompareFit(Comparer& c, const std::string& name, const TermFit& a, const TermFit& b) {
-  constexpr double kFit = 1e-6;  // interior-point solutions: the last bits may differ between machines
+// A claimed fit against the config. The claimed theta is measured here, as certify measured
+// its own (ErrorsOfTheta: its errors depend on theta alone, ball arithmetic is deterministic),
+// and must lie in the projection set; the optimal values are compared with the config's own
+// fit `b` (objective values are unique, an optimal theta need not be: the rules far from the
+// envelope are barely active, so another build's interior point may differ).
+void CompareFit(Comparer& c, std::vector<std::string>* problems, const std::string& name, const TermFit& a,
+                const TermFit& b, const EnvelopeSetup& setup) {
+  constexpr double kOptimum = 1e-6;   // interior-point optima
+  constexpr double kMeasured = 1e-12; // the claimed theta's own errors, recomputed
   c.Text(name + ".term", a.term, b.term);
   c.Text(name + ".projection_set", a.projection_set, b.projection_set);
-  if (a.theta.size() != b.theta.size() || a.eps.size() != b.eps.size()) {
-    c.Text(name, "one entry per joint", "sizes differ");
+  if (a.theta.size() != b.theta.size() || a.eps.size() != b.eps.size() || a.eps_samples.size() != b.eps_samples.size()) {
+    problems->push_back(name + ": expected one theta, eps and eps_samples entry per joint");
     return;
   }
-  for (size_t i = 0; i < b.theta.size(); ++i) {
-    const std::string k = name + ".theta[" + std::to_string(i) + "]";
-    c.Vec(k, a.theta[i], b.theta[i], kFit);
-    const std::string e = name + ".eps[" + std::to_string(i) + "]";
-    c.Num(e + ".lower", a.eps[i].lower, b.eps[i].lower, kFit);
-    c.Num(e + ".upper", a.eps[i].upper, b.eps[i].upper, kFit);
-    c.Vec(e + ".witness", a.eps[i].witness, b.eps[i].witness, kFit);
-    c.Num(e + ".boxes", a.eps[i].boxes, b.eps[i].boxes, 0);
-    c.Flag(e + ".converged", a.eps[i].converged, b.eps[i].converged);
+  std::string why;
+  if (!InProjectionSet(b.term, a.theta, setup.controller, &why)) problems->push_back(name + ".theta: " + why);
+  ThetaErrors m;
+  try {
+    m = ErrorsOfTheta(setup.envelope, setup.bases, b.term, a.theta, setup.fit_options);
+  } catch (const InputError& e) {
+    problems->push_back(name + ".theta: " + e.what());
+    return;
   }
-  c.Vec(name + ".eps_samples", a.eps_samples, b.eps_samples, kFit);
-  c.Vec(name + ".eps_unconstrained", a.eps_unconstrained, b.eps_unconstrained, kFit);
-  c.Flag(name + ".contains_minimax", a.contains_minimax, b.contains_minimax);
-  c.Num(name + ".samples", a.samples, b.samples, 0);
+  c.Vec(name + ".eps_samples", a.eps_samples, m.eps_samples, kMeasured);
+  for (size_t i = 0; i < m.eps.size(); ++i) {
+    const std::string e = name + ".eps[" + std::to_string(i) + "]";
+    c.Num(e + ".lower", a.eps[i].lower, m.eps[i].lower, kMeasured);
+    c.Num(e + ".upper", a.eps[i].upper, m.eps[i].upper, kMeasured);
+    c.Vec(e + ".witness", a.eps[i].witness, m.eps[i].witness, kMeasured);
+    c.Num(e + ".boxes", a.eps[i].boxes, m.eps[i].boxes, 0);
+    c.Flag(e + ".converged", a.eps[i].converged, m.eps[i].converged);
+  }
+  // Optimal: the claimed theta reaches the config's optimum (f: the larger of the joints'
+  // errors relative to their own minimax; g: each joint's error).
+  c.Vec(name + ".eps_unconstrained", a.eps_unconstrained, b.eps_unconstrained, kOptimum);
   if (b.term == "f") {
+    auto ratio = [&](const Eigen::VectorXd& e) {
+      double r = 0.0;
+      for (Eigen::Index i = 0; i < e.size(); ++i) r = std::max(r, e(i) / std::max(b.eps_unconstrained(i), 1e-300));
+      return r;
+    };
+    c.Num(name + ".objective (max_i eps_samples_i / eps_unconstrained_i)", ratio(m.eps_samples), ratio(b.eps_samples),
+          kOptimum);
     c.Num(name + ".radius_needed", a.radius_needed, b.radius_needed, 1e-4);
   } else {
+    for (Eigen::Index i = 0; i < b.eps_samples.size(); ++i)
+      c.Num(name + ".objective[" + std::to_string(i) + "] (eps_samples)", m.eps_samples(i), b.eps_samples(i), kOptimum);
     c.Vec(name + ".lower_needed", a.lower_needed, b.lower_needed, 1e-4);
     c.Vec(name + ".upper_needed", a.upper_needed, b.upper_needed, 1e-4);
   }
+  c.Flag(name + ".contains_minimax", a.contains_minimax, b.contains_minimax);
+  c.Num(name + ".samples", a.samples, b.samples, 0);
 }
 
 EnvelopeSetup EnvelopeSetupWithFits(const EnvelopeSetup& setup) {
@@ -251,8 +276,8 @@ EnvelopeCheckResult CheckEnvelopeCertificate(const EnvelopeCertificate& claimed,
   if (claimed.fits) {
     try {
       AddApproximationFits(EnvelopeSetupWithFits(setup), &r.recomputed);
-      CompareFit(c, "approximation_fits.f", claimed.fits->f, r.recomputed.fits->f);
-      CompareFit(c, "approximation_fits.g", claimed.fits->g, r.recomputed.fits->g);
+      CompareFit(c, &claim_problems, "approximation_fits.f", claimed.fits->f, r.recomputed.fits->f, setup);
+      CompareFit(c, &claim_problems, "approximation_fits.g", claimed.fits->g, r.recomputed.fits->g, setup);
     } catch (const NumericalError& e) {
       claim_problems.push_back(std::string("approximation_fits: ") + e.what());
     }

@@ -251,6 +251,74 @@ std::string Num(double v) {
   return os.str();
 }
 
+// One term's theta to measure: its samples (with their points) and theta per joint.
+struct TermTheta {
+  bool f = true;
+  const std::vector<internal::FitSamples>* samples = nullptr;
+  const std::vector<std::vector<double>>* points = nullptr;
+  const std::vector<Eigen::VectorXd>* theta = nullptr;
+};
+
+// The errors of theta, for each term given: the largest on the samples, and the enclosure
+// over the box seeded with the worst sample. FitOverEnvelope and ErrorsOfTheta both measure
+// this way, so a certificate's claimed theta is measured exactly as certify measured it. The
+// enclosures are independent: on up to `threads` threads, each into its own slot (the same
+// numbers whatever the thread count; the first failure by index is rethrown).
+std::vector<ThetaErrors> MeasureThetas(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& bases,
+                                       const EnvelopeFitOptions& o, const std::vector<TermTheta>& terms) {
+  struct Job {
+    size_t term;
+    int joint;
+    std::vector<std::vector<double>> seeds;
+  };
+  std::vector<ThetaErrors> out(terms.size());
+  std::vector<Job> jobs;
+  for (size_t t = 0; t < terms.size(); ++t) {
+    out[t].eps_samples.resize(kJoints);
+    for (int i = 0; i < kJoints; ++i) {
+      int worst = 0;
+      out[t].eps_samples(i) = internal::MaxSampleError((*terms[t].samples)[static_cast<size_t>(i)],
+                                                       (*terms[t].theta)[static_cast<size_t>(i)], &worst);
+      jobs.push_back({t, i, {(*terms[t].points)[static_cast<size_t>(worst)]}});
+    }
+    out[t].eps.resize(kJoints);
+  }
+  std::vector<std::exception_ptr> errors(jobs.size());
+  const int threads = std::max(1, std::min<int>(static_cast<int>(jobs.size()),
+                                                o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      try {
+        const Job& j = jobs[k];
+        const TermTheta& tt = terms[j.term];
+        out[j.term].eps[static_cast<size_t>(j.joint)] =
+            Enclose(env, bases, tt.f, j.joint, (*tt.theta)[static_cast<size_t>(j.joint)], o, j.seeds);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+void ValidateInputs(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& bases, const EnvelopeFitOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("certify.fits: " + why);
+  if (!env.IsValid(&why)) throw InputError(why);
+  if (env.n != kJoints || bases.joints() != kJoints)
+    throw InputError("envelope fits: the two-link arm needs rule bases for 2 joints (got " +
+                     std::to_string(bases.joints()) + ")");
+}
+
 }  // namespace
 
 bool EnvelopeFitOptions::IsValid(std::string* why) const {
@@ -270,23 +338,19 @@ bool EnvelopeFitOptions::IsValid(std::string* why) const {
 
 EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& bases,
                              const ControllerBounds& controller, const EnvelopeFitOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError("certify.fits: " + why);
-  if (!env.IsValid(&why)) throw InputError(why);
-  if (env.n != kJoints || bases.joints() != kJoints)
-    throw InputError("envelope fits: the two-link arm needs rule bases for 2 joints (got " +
-                     std::to_string(bases.joints()) + ")");
+  ValidateInputs(env, bases, o);
   if (!(controller.f_M > 0.0) || controller.g_m.size() != kJoints || controller.g_M.size() != kJoints)
     throw InputError("envelope fits: the controller needs f_M > 0 and per-joint g_m, g_M");
   EnvelopeFits fits;
   std::vector<std::vector<double>> f_points, g_points;
-  std::vector<int> f_worst(kJoints, 0), g_worst(kJoints, 0);  // each joint's worst sample
+  std::vector<internal::FitSamples> f_samples, g_samples;
   // f: one SOCP (|Theta_f|_F couples the joints), minimising the larger joint error.
   {
     TermFit& t = fits.f;
     t.term = "f";
     t.projection_set = "|Theta_f|_F <= f_M = " + Num(controller.f_M) + " (projection (11))";
-    const auto samples = Samples(env, bases, true, o.samples, &f_points);
+    f_samples = Samples(env, bases, true, o.samples, &f_points);
+    const auto& samples = f_samples;
     t.samples = static_cast<int>(samples[0].y.size());
     std::vector<lmi::SolverStatus> st;
     // Each joint's own minimax error first (the joints are separate without the ball).
@@ -312,7 +376,7 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     t.iterations += c.iterations;
     t.theta = c.theta;
     t.eps_samples.resize(kJoints);
-    for (int i = 0; i < kJoints; ++i) t.eps_samples(i) = internal::MaxSampleError(samples[i], c.theta[i], &f_worst[i]);
+    for (int i = 0; i < kJoints; ++i) t.eps_samples(i) = internal::MaxSampleError(samples[i], c.theta[i]);
     const Eigen::VectorXd cap = weight * (1.0 + o.tolerance);
     t.contains_minimax = (t.eps_samples.array() <= cap.array()).all();
     t.radius_needed = controller.f_M;
@@ -329,7 +393,8 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     TermFit& t = fits.g;
     t.term = "g";
     t.projection_set = "theta_g,i in [g_m,i, g_M,i] element-wise (projection (12), (14); paper-notes 8)";
-    const auto samples = Samples(env, bases, false, o.samples, &g_points);
+    g_samples = Samples(env, bases, false, o.samples, &g_points);
+    const auto& samples = g_samples;
     t.samples = static_cast<int>(samples[0].y.size());
     std::vector<lmi::SolverStatus> st;
     t.eps_samples.resize(kJoints);
@@ -352,7 +417,7 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
         theta = c.theta[0];
       }
       t.theta.push_back(theta);
-      t.eps_samples(i) = internal::MaxSampleError(samples[i], theta, &g_worst[i]);
+      t.eps_samples(i) = internal::MaxSampleError(samples[i], theta);
       internal::FitSetSpec free;
       free.set = internal::FitSet::kFree;
       free.free_bound = 100.0 * std::max(1.0, samples[i].y.cwiseAbs().maxCoeff());
@@ -375,40 +440,10 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     }
     t.solver_status = Worst(st);
   }
-  // The four enclosures are independent: on up to `threads` threads, each into its own slot
-  // (the same numbers whatever the thread count; the first failure by index is rethrown).
-  struct Job {
-    TermFit* t;
-    int joint;
-    std::vector<std::vector<double>> seeds;
-  };
-  std::vector<Job> jobs;
-  for (int i = 0; i < kJoints; ++i) jobs.push_back({&fits.f, i, {f_points[static_cast<size_t>(f_worst[i])]}});
-  for (int i = 0; i < kJoints; ++i) jobs.push_back({&fits.g, i, {g_points[static_cast<size_t>(g_worst[i])]}});
-  std::vector<FitErrorBound> bounds(jobs.size());
-  std::vector<std::exception_ptr> errors(jobs.size());
-  const int threads = std::max(1, std::min<int>(static_cast<int>(jobs.size()),
-                                                o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < jobs.size();) {
-      try {
-        const Job& j = jobs[k];
-        bounds[k] = Enclose(env, bases, IsF(j.t->term), j.joint, j.t->theta[static_cast<size_t>(j.joint)], o, j.seeds);
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
-  {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-  for (size_t k = 0; k < jobs.size(); ++k) jobs[k].t->eps.push_back(bounds[k]);
+  const auto measured = MeasureThetas(env, bases, o,
+                                      {{true, &f_samples, &f_points, &fits.f.theta}, {false, &g_samples, &g_points, &fits.g.theta}});
+  fits.f.eps = measured[0].eps;
+  fits.g.eps = measured[1].eps;
   std::ostringstream m;
   m << "minimax fits on a grid of " << o.samples << " points per state variable times the parameter box's centre "
     << "and the ends of each of its axes (f: " << fits.f.samples << ", g: " << fits.g.samples << " samples per joint; LP/SOCP by the LMI core), "
@@ -417,6 +452,46 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     << o.max_boxes << " boxes per joint)";
   fits.method = m.str();
   return fits;
+}
+
+ThetaErrors ErrorsOfTheta(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& bases, const std::string& term,
+                          const std::vector<Eigen::VectorXd>& theta, const EnvelopeFitOptions& o) {
+  ValidateInputs(env, bases, o);
+  if (term != "f" && term != "g") throw InputError("envelope fits: the term is f or g, not '" + term + "'");
+  const bool f = IsF(term);
+  if (theta.size() != static_cast<size_t>(kJoints)) throw InputError(term + ": theta needs one vector per joint");
+  for (int i = 0; i < kJoints; ++i) {
+    const int rules = f ? bases.f_rules(i) : bases.g_rules(i);
+    if (theta[static_cast<size_t>(i)].size() != rules || !theta[static_cast<size_t>(i)].allFinite())
+      throw InputError(term + ": theta of joint " + std::to_string(i + 1) + " needs " + std::to_string(rules) +
+                       " finite entries (the config's rule base)");
+  }
+  std::vector<std::vector<double>> points;
+  const auto samples = Samples(env, bases, f, o.samples, &points);
+  return MeasureThetas(env, bases, o, {{f, &samples, &points, &theta}})[0];
+}
+
+bool InProjectionSet(const std::string& term, const std::vector<Eigen::VectorXd>& theta,
+                     const ControllerBounds& controller, std::string* why) {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (theta.size() != static_cast<size_t>(kJoints)) return fail("one vector per joint is needed");
+  if (term == "f") {
+    double sq = 0.0;
+    for (const auto& t : theta) sq += t.squaredNorm();
+    if (!(std::sqrt(sq) <= controller.f_M)) return fail("|Theta_f|_F = " + Num(std::sqrt(sq)) + " > f_M = " + Num(controller.f_M));
+    return true;
+  }
+  if (controller.g_m.size() != kJoints || controller.g_M.size() != kJoints) return fail("per-joint g_m, g_M are needed");
+  for (int i = 0; i < kJoints; ++i) {
+    const auto& t = theta[static_cast<size_t>(i)];
+    if (t.size() == 0 || !(t.minCoeff() >= controller.g_m(i) && t.maxCoeff() <= controller.g_M(i)))
+      return fail("theta_g," + std::to_string(i + 1) + " leaves [g_m,i, g_M,i] = [" + Num(controller.g_m(i)) + ", " +
+                  Num(controller.g_M(i)) + "]");
+  }
+  return true;
 }
 
 std::vector<std::string> FitFindings(const EnvelopeFits& fits, const ControllerBounds& controller) {

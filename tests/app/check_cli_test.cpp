@@ -117,8 +117,14 @@ void CheckCli::EveryEditedFieldIsCaught() {
       {"s_star part", "s_star[]", [](json& j) { j["s_star"][0]["part"] = "both"; }, 2},
       {"fit bound", "approximation_fits.f.eps[1].upper",
        [](json& j) { j["approximation_fits"]["f"]["eps"][1]["upper"] = 1.0; }, 1, true},
-      {"fit theta", "approximation_fits.g.theta[0]",
-       [](json& j) { j["approximation_fits"]["g"]["theta"][0][2] = 0.9; }, 1, true},
+      {"fit theta outside the set", "approximation_fits.g.theta",
+       [](json& j) { j["approximation_fits"]["g"]["theta"][0][4] = 2.0; }, 1, true},
+      {"fit theta", "approximation_fits.g.eps_samples[0]",
+       [](json& j) {
+         // Inside [g_m,1, g_M,1] = [0.855, 0.945], on the rule centred at q = 0 (active everywhere).
+         auto& t = j["approximation_fits"]["g"]["theta"][0][4];
+         t = t.get<double>() > 0.9 ? 0.86 : 0.94;
+       }, 1, true},
       {"fit contains", "approximation_fits.f.contains_minimax",
        [](json& j) { j["approximation_fits"]["f"]["contains_minimax"] = true; }, 1, true},
       {"fit term", "approximation_fits.f", [](json& j) { j["approximation_fits"]["f"]["term"] = "g"; }, 2, true},

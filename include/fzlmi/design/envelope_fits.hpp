@@ -99,6 +99,22 @@ struct EnvelopeFitOptions {
 EnvelopeFits FitOverEnvelope(const OperatingEnvelope& envelope, const fuzzy::FuzzyRuleBases& bases,
                              const ControllerBounds& controller, const EnvelopeFitOptions& options);
 
+/// What a given theta gives (a certificate's claim, checked without trusting it): its largest
+/// error on the fit samples and the enclosure of its error over the box, measured exactly as
+/// FitOverEnvelope measures its own theta. InputError for a theta that does not fit the rule
+/// bases, invalid options or term ("f" | "g").
+struct ThetaErrors {
+  Eigen::VectorXd eps_samples;
+  std::vector<FitErrorBound> eps;
+};
+ThetaErrors ErrorsOfTheta(const OperatingEnvelope& envelope, const fuzzy::FuzzyRuleBases& bases, const std::string& term,
+                          const std::vector<Eigen::VectorXd>& theta, const EnvelopeFitOptions& options);
+
+/// theta lies in the term's projection set: f, |Theta_f|_F <= f_M; g, every element of
+/// theta_g,i in [g_m,i, g_M,i]. False with the reason otherwise.
+bool InProjectionSet(const std::string& term, const std::vector<Eigen::VectorXd>& theta,
+                     const ControllerBounds& controller, std::string* why);
+
 /// The named findings of the fits (a projection set that cannot contain a minimax Theta*,
 /// with the bound that would): what certify appends to EnvelopeCertificate::findings.
 std::vector<std::string> FitFindings(const EnvelopeFits& fits, const ControllerBounds& controller);
