@@ -372,13 +372,20 @@ Config Config::Parse(const std::string& text, const std::string& name) {
   //   expanded size before any reader walks it;
   // - a key written twice in one map is an error: yaml-cpp keeps both pairs and a reader
   //   would see only the first, so the second would be silently ignored.
+  // - an alias inside its own anchor's node makes the graph a cycle: bound the depth, so
+  //   that the walk (and every reader after it) ends with an error, not a stack overflow.
   constexpr long kMaxNodes = 1000000;
+  constexpr int kMaxDepth = 200;
   long count = 0;
-  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
-                                                                        const std::string& path) {
+  std::function<void(const YAML::Node&, const std::string&, int)> walk = [&](const YAML::Node& n,
+                                                                             const std::string& path, int depth) {
     if (++count > kMaxNodes) {
       throw InputError(MarkString(name, n.Mark()) + ": config too large (more than " + std::to_string(kMaxNodes) +
                        " values once aliases are expanded)");
+    }
+    if (depth > kMaxDepth) {
+      throw InputError(MarkString(name, n.Mark()) + ": nested more than " + std::to_string(kMaxDepth) +
+                       " levels deep (an alias inside its own anchor?)");
     }
     if (n.IsMap()) {
       std::map<std::string, YAML::Mark> seen;
@@ -392,14 +399,14 @@ Config Config::Parse(const std::string& text, const std::string& name) {
                              std::to_string(it->second.line + 1) + ")");
           }
         }
-        walk(kv.second, p);
+        walk(kv.second, p, depth + 1);
       }
     } else if (n.IsSequence()) {
       std::size_t i = 0;
-      for (const auto& e : n) walk(static_cast<const YAML::Node&>(e), path + "[" + std::to_string(i++) + "]");
+      for (const auto& e : n) walk(static_cast<const YAML::Node&>(e), path + "[" + std::to_string(i++) + "]", depth + 1);
     }
   };
-  walk(doc->root, "");
+  walk(doc->root, "", 0);
   return Config(doc);
 }
 

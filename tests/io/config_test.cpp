@@ -103,6 +103,18 @@ TEST(ConfigStrict, DeepNestingIsNamedAsSuch) {
   EXPECT_EQ(ErrorOf([] { Config::Parse("a: {b: {c: [[1, 2], [3]]}}\n", "t.yaml"); }), "");
 }
 
+// An alias inside its own anchor's node makes a cycle: an error naming it, never a stack
+// overflow (the second input is the one the fuzz smoke found, crash-30e07c9a).
+TEST(ConfigStrict, ARecursiveAliasIsAnErrorNotAStackOverflow) {
+  for (const std::string& text : {std::string("a: &x [1, *x]\n"),
+                                 std::string("a: [2& 2, {\273: .yan}]\nc: &x\n 1 }{d:e: *x\n")}) {
+    const std::string e = ErrorOf([&] { Config::Parse(text, "t.yaml"); });
+    EXPECT_EQ(e.rfind("t.yaml:", 0), 0u) << e;
+  }
+  const std::string e = ErrorOf([] { Config::Parse("a: &x [1, *x]\n", "t.yaml"); });
+  EXPECT_NE(e.find("levels deep"), std::string::npos) << e;
+}
+
 TEST(ConfigStrict, ASecondDocumentIsAnErrorAtItsLine) {
   const std::string msg = "t.yaml:3:1: a second YAML document starts here (a config file holds one YAML document)";
   EXPECT_EQ(ErrorOf([] { Config::Parse("a: 1\nb: 2\n---\nc: 3\n", "t.yaml"); }), msg);
