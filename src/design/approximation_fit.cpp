@@ -101,19 +101,7 @@ FitProblem BuildFit(const std::vector<Sample>& samples, const std::vector<int>& 
   f.sdp.blocks.push_back(std::move(lp));
   if (constrained && o.theta_g_bound == control::ThetaGBound::kFrobenius) {
     // |theta| <= g_M as [[g_M I, theta], [theta^T, g_M]] >= 0.
-    lmi::SdpBlock soc;
-    soc.size = m + 1;
-    soc.label = "|Theta_g| <= g_M";
-    lmi::BlockCoefficient f0;
-    f0.var = 0;
-    for (int r = 0; r <= m; ++r) f0.entries.push_back({r, r, -o.g_M});
-    soc.coefficients.push_back(std::move(f0));
-    for (int x = 0; x < m; ++x) {
-      lmi::BlockCoefficient c;
-      c.var = x + 1;
-      c.entries.push_back({x, m, 1.0});
-      soc.coefficients.push_back(std::move(c));
-    }
+    lmi::SdpBlock soc = internal::BallBlock(m, 0, o.g_M, "|Theta_g| <= g_M");
     f.sdp.blocks.push_back(std::move(soc));
   } else if (!constrained) {
     // Bounded without Omega_g: |theta| <= a radius far beyond any useful fit (100 times

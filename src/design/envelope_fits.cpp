@@ -319,6 +319,19 @@ void ValidateInputs(const OperatingEnvelope& env, const fuzzy::FuzzyRuleBases& b
                      std::to_string(bases.joints()) + ")");
 }
 
+// One joint's minimax error without a projection set (theta bounded by 100 max |y|, so that
+// the LP has an optimum), measured from the theta found; its status and iterations recorded.
+double FreeMinimaxError(const internal::FitSamples& samples, const EnvelopeFitOptions& o,
+                        std::vector<lmi::SolverStatus>* statuses, int* iterations) {
+  internal::FitSetSpec free;
+  free.set = internal::FitSet::kFree;
+  free.free_bound = 100.0 * std::max(1.0, samples.y.cwiseAbs().maxCoeff());
+  const auto u = internal::SolveMinimaxFit({samples}, free, o.solver);
+  statuses->push_back(u.status);
+  *iterations += u.iterations;
+  return internal::MaxSampleError(samples, u.theta[0]);
+}
+
 }  // namespace
 
 bool EnvelopeFitOptions::IsValid(std::string* why) const {
@@ -356,13 +369,7 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
     // Each joint's own minimax error first (the joints are separate without the ball).
     t.eps_unconstrained.resize(kJoints);
     for (int i = 0; i < kJoints; ++i) {
-      internal::FitSetSpec free;
-      free.set = internal::FitSet::kFree;
-      free.free_bound = 100.0 * std::max(1.0, samples[i].y.cwiseAbs().maxCoeff());
-      const auto u = internal::SolveMinimaxFit({samples[i]}, free, o.solver);
-      st.push_back(u.status);
-      t.iterations += u.iterations;
-      t.eps_unconstrained(i) = internal::MaxSampleError(samples[i], u.theta[0]);
+      t.eps_unconstrained(i) = FreeMinimaxError(samples[i], o, &st, &t.iterations);
     }
     // Inside the ball, the joints' errors relative to their own minimax, the larger minimised:
     // a ratio <= 1 + tolerance means the ball holds a Theta_f that reaches every joint's.
@@ -418,13 +425,7 @@ EnvelopeFits FitOverEnvelope(const OperatingEnvelope& env, const fuzzy::FuzzyRul
       }
       t.theta.push_back(theta);
       t.eps_samples(i) = internal::MaxSampleError(samples[i], theta);
-      internal::FitSetSpec free;
-      free.set = internal::FitSet::kFree;
-      free.free_bound = 100.0 * std::max(1.0, samples[i].y.cwiseAbs().maxCoeff());
-      const auto u = internal::SolveMinimaxFit({samples[i]}, free, o.solver);
-      st.push_back(u.status);
-      t.iterations += u.iterations;
-      t.eps_unconstrained(i) = internal::MaxSampleError(samples[i], u.theta[0]);
+      t.eps_unconstrained(i) = FreeMinimaxError(samples[i], o, &st, &t.iterations);
       const Eigen::VectorXd cap = Eigen::VectorXd::Constant(1, t.eps_unconstrained(i) * (1.0 + o.tolerance) + 1e-9);
       if (t.eps_samples(i) <= cap(0)) {
         t.lower_needed(i) = controller.g_m(i);

@@ -26,6 +26,24 @@ void SortCoefficients(lmi::SdpBlock* b) {
             [](const lmi::BlockCoefficient& a, const lmi::BlockCoefficient& c) { return a.var < c.var; });
 }
 
+lmi::SdpBlock BallBlock(int thetas, int s_var, double radius, const std::string& label) {
+  lmi::SdpBlock soc;
+  soc.size = thetas + 1;
+  soc.label = label;
+  lmi::BlockCoefficient diag;
+  diag.var = s_var;
+  for (int r = 0; r <= thetas; ++r) diag.entries.push_back({r, r, s_var == 0 ? -radius : 1.0});
+  soc.coefficients.push_back(std::move(diag));
+  for (int x = 0; x < thetas; ++x) {
+    lmi::BlockCoefficient c;
+    c.var = x + 1;
+    c.entries.push_back({x, thetas, 1.0});
+    soc.coefficients.push_back(std::move(c));
+  }
+  SortCoefficients(&soc);
+  return soc;
+}
+
 namespace {
 
 // An LP block built row by row, its coefficients held per variable (tens of thousands of
@@ -90,26 +108,6 @@ void AddErrorRows(const std::vector<FitSamples>& samples, const Layout& l, int t
       }
     }
   }
-}
-
-// [[s I, theta], [theta^T, s]] >= 0 (|theta| <= s) with s the variable s_var, or the
-// constant radius when s_var == 0.
-lmi::SdpBlock BallBlock(int thetas, int s_var, double radius) {
-  lmi::SdpBlock soc;
-  soc.size = thetas + 1;
-  soc.label = "|Theta| <= radius";
-  lmi::BlockCoefficient diag;
-  diag.var = s_var;
-  for (int r = 0; r <= thetas; ++r) diag.entries.push_back({r, r, s_var == 0 ? -radius : 1.0});
-  soc.coefficients.push_back(std::move(diag));
-  for (int x = 0; x < thetas; ++x) {
-    lmi::BlockCoefficient c;
-    c.var = x + 1;
-    c.entries.push_back({x, thetas, 1.0});
-    soc.coefficients.push_back(std::move(c));
-  }
-  SortCoefficients(&soc);
-  return soc;
 }
 
 lmi::BarrierSolverResult Solve(const lmi::SdpProblem& p, const lmi::BarrierSolverOptions& o, const char* what) {
@@ -206,7 +204,7 @@ FitSolution SolveMinimaxFitAll(const std::vector<FitSamples>& samples, const Fit
     }
   }
   p.blocks.push_back(rows.Finish("|y - theta^T b| <= t at every sample; theta's bounds"));
-  if (set.set == FitSet::kBall) p.blocks.push_back(BallBlock(l.thetas, 0, set.radius));
+  if (set.set == FitSet::kBall) p.blocks.push_back(BallBlock(l.thetas, 0, set.radius, "|Theta| <= radius"));
   const auto r = Solve(p, solver, "minimax");
   FitSolution out;
   out.theta = Thetas(r.x, l, samples, set, &set.lo, &set.hi, set.radius);
@@ -236,7 +234,7 @@ FitSolution SolveSmallestSetAll(const std::vector<FitSamples>& samples, const Ei
     LpRows rows(p.num_vars);
     AddErrorRows(samples, l, 0, &cap, nullptr, &rows);
     p.blocks.push_back(rows.Finish("|y - theta^T b| <= cap at every sample"));
-    p.blocks.push_back(BallBlock(l.thetas, l.thetas + 1, 0.0));
+    p.blocks.push_back(BallBlock(l.thetas, l.thetas + 1, 0.0, "|Theta| <= s"));
     const auto r = Solve(p, solver, "smallest ball");
     double sq = 0.0;
     for (int x = 0; x < l.thetas; ++x) sq += r.x(x) * r.x(x);

@@ -8,6 +8,7 @@
 /// Internal: the LP rows are written in SDPA form, sum_j x_j F_j - F_0 >= 0, variables 1-based.
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "fzlmi/lmi/barrier_solver.hpp"
@@ -64,5 +65,8 @@ double MaxSampleError(const FitSamples& s, const Eigen::VectorXd& theta, int* wh
 void AddDiagonalEntry(lmi::SdpBlock* b, int var, int row, double v);
 /// Sorts a block's coefficients by variable (what SdpBlock requires).
 void SortCoefficients(lmi::SdpBlock* b);
+/// The second-order cone |theta| <= s as the LMI [[s I, theta], [theta^T, s]] >= 0 over the
+/// variables 1..thetas: s is variable s_var, or the constant `radius` when s_var == 0.
+lmi::SdpBlock BallBlock(int thetas, int s_var, double radius, const std::string& label);
 
 }  // namespace fzlmi::design::internal
