@@ -104,14 +104,15 @@ int RunCertify(const CertifyFlags& flags) {
   out.WriteText("certificate.json", design::CertificateToJson(cert));
   out.WriteText("report.md", design::CertificateReport(cert, ctx));
   out.Commit();
-  std::cout << "certify: " << cert.status << " (condition " << cert.condition << ", " << cert.mode << ", "
+  std::cout << "certify: " << design::ToString(cert.status) << " (condition " << design::ConditionName(cert.condition)
+            << ", " << design::ToString(cert.mode) << ", "
             << cert.points << " points, scale " << cert.scale << "): t* = " << cert.margin
             << ", s* = " << cert.scale_margin << "; " << (flags.out + "/certificate.json") << "\n";
   for (const auto& r : cert.reasons) std::cout << "  reason: " << r << "\n";
   // Exit 0 only when the condition holds on the configured set itself (scale 1); a scaled
   // set is a diagnostic of no real plant (exit 1), and neither is a certificate of the real
   // loop (the envelope conditions are: ob_envelope, sf_envelope).
-  return cert.status == "condition_holds" ? kExitOk : kExitNegative;
+  return cert.status == design::CertificateStatus::kConditionHolds ? kExitOk : kExitNegative;
 }
 
 std::function<int()> SetupCertify(CLI::App& parent) {

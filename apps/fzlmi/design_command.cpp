@@ -80,14 +80,14 @@ nlohmann::json MatJson(const Eigen::MatrixXd& M) {
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json EvalJson(const design::GainEvaluation& e) {
-  return {{"phase", e.phase},       {"status", e.status},           {"score", Num(e.score)},
+  return {{"phase", e.phase},       {"status", design::ToString(e.status)},           {"score", Num(e.score)},
           {"scale_margin", Num(e.scale_margin)}, {"margin", Num(e.margin)}, {"bound_e", Num(e.bound)},
           {"K", MatJson(e.gains.pd)}, {"L", MatJson(e.gains.observer)}};
 }
 
 // What the objective's value is, in words, for an evaluation.
 std::string ValueText(const design::GainEvaluation& e, design::DesignObjective o) {
-  if (e.status != "ok") return e.status + " (" + e.message + ")";
+  if (e.status != design::EvaluationStatus::kOk) return std::string(design::ToString(e.status)) + " (" + e.message + ")";
   switch (o) {
     case design::DesignObjective::kScaleMargin: return "s* = " + N(e.scale_margin);
     case design::DesignObjective::kMargin: return "t* = " + N(e.margin);
@@ -182,15 +182,16 @@ int RunDesign(const DesignFlags& flags) {
   design::Certificate cert = design::Certify(setup.set, chosen, setup.bounds, co, solver, setup.rechecks, setup.violations);
   cert.approximation_error = setup.approximation;
   const double cert_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
-  const bool certified = design::ConditionHoldsOnItsSet(cert.status) && cert.scale_margin >= co.scale * (1.0 - 1e-12);
-  if (design::ConditionHoldsOnItsSet(cert.status) && !certified)
-    cert.reasons.push_back("s* = " + N(cert.scale_margin) + " is below the asked factor " + N(co.scale));
+  // certify's verdict rule (design::DecideCertificateStatus, inside Certify), not one of design's own.
+  const bool certified = design::ConditionHoldsOnItsSet(cert.status);
+  const std::string status = design::ToString(cert.status);
+  const std::string condition = design::ConditionName(cert.condition);
 
   // design.yaml: the input config with the chosen gains.
   std::ostringstream header;
   header << "Written by `" << flags.command << "` from " << flags.config << ".\n"
-         << "controller.K" << (obs ? " and controller.L are" : " is") << " the chosen gains (" << cert.status
-         << ": s* = " << N(cert.scale_margin) << " for condition " << cert.condition << "); every other value is the input's.\n"
+         << "controller.K" << (obs ? " and controller.L are" : " is") << " the chosen gains (" << status
+         << ": s* = " << N(cert.scale_margin) << " for condition " << condition << "); every other value is the input's.\n"
          << "Comments of the input are not kept: docs/config.md explains every key.";
   std::vector<io::ConfigMatrixValue> values = {{{"controller", "K"}, chosen.pd}};
   if (obs) values.push_back({{"controller", "L"}, chosen.observer});
@@ -200,7 +201,7 @@ int RunDesign(const DesignFlags& flags) {
   nlohmann::json j = nlohmann::json::parse(design::CertificateToJson(cert));
   nlohmann::json d;
   d["objective"] = design::ToString(o.search.objective);
-  d["condition"] = cert.condition;
+  d["condition"] = condition;
   d["scale"] = co.scale;
   d["certified"] = certified;
   d["start"] = {{"K", MatJson(setup.gains.pd)}, {"L", MatJson(setup.gains.observer)}, {"evaluation", EvalJson(start)}};
@@ -218,16 +219,14 @@ int RunDesign(const DesignFlags& flags) {
                       {"termination", ph.termination}, {"best", EvalJson(ph.best)}, {"seconds", ph.seconds}});
   }
   phases.push_back({{"name", "certify"}, {"algorithm", "design::Certify (LMI core) on the rounded chosen gains"},
-                    {"evaluations", 1}, {"termination", cert.status}, {"seconds", cert_seconds}});
+                    {"evaluations", 1}, {"termination", status}, {"seconds", cert_seconds}});
   d["phases"] = phases;
   d["evaluations"] = evaluations;
   nlohmann::json hist = nlohmann::json::array();
-  for (const auto& e : res.history) hist.push_back({Num(e.score), e.phase, e.status});
+  for (const auto& e : res.history) hist.push_back({Num(e.score), e.phase, design::ToString(e.status)});
   d["history"] = hist;
   d["history_columns"] = {"score", "phase", "status"};
   j["design"] = d;
-  j["status"] = certified ? cert.status : "not_certified";
-  j["reasons"] = cert.reasons;
   out.WriteText("certificate.json", j.dump(2) + "\n");
 
   // report.md
@@ -247,11 +246,11 @@ int RunDesign(const DesignFlags& flags) {
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::ostringstream r;
-  r << "# fzlmi design (scaled-set condition " << cert.condition << "): " << (certified ? cert.status : std::string("not_certified")) << "\n\n";
+  r << "# fzlmi design (scaled-set condition " << condition << "): " << status << "\n\n";
   r << "Asked: gains K" << (obs ? ", L" : "") << " maximising " << design::ToString(o.search.objective)
-    << " for condition `" << cert.condition << "` over the set " << cert.set << " (mode " << cert.mode
+    << " for condition `" << condition << "` over the set " << cert.set << " (mode " << design::ToString(cert.mode)
     << "), certified at factor " << N(co.scale) << ". Command: `" << flags.command << "`.\n\n";
-  r << "Verdict: **" << (certified ? cert.status : std::string("not_certified")) << "** (a scaled-set condition: a diagnostic, not a certificate of the real loop): the chosen gains give s* = **"
+  r << "Verdict: **" << status << "** (a scaled-set condition: a diagnostic, not a certificate of the real loop): the chosen gains give s* = **"
     << N(cert.scale_margin) << "** (the start gave " << ValueText(start, o.search.objective) << "); t* = "
     << N(cert.margin) << " at factor " << N(co.scale) << ".\n\n";
   r << "Start gains: " << GainsText(setup.gains, obs) << ".\n\n";
@@ -271,7 +270,7 @@ int RunDesign(const DesignFlags& flags) {
     r << "| " << ph.name << " | " << ph.algorithm << " | " << ph.evaluations << " | "
       << ValueText(ph.best, o.search.objective) << " | " << N(ph.seconds, 3) << " | " << ph.termination << " |\n";
   r << "| certify | design::Certify on the chosen gains (rounded to 6 digits) | 1 | s* = " << N(cert.scale_margin)
-    << " | " << N(cert_seconds, 3) << " | " << cert.status << " |\n\n";
+    << " | " << N(cert_seconds, 3) << " | " << status << " |\n\n";
   r << "Every value above is the LMI core's (s* by the generalized-eigenvalue iteration, tolerance "
     << N(o.search.scale_margin.tolerance) << " during the search, " << N(co.scale_margin.tolerance)
     << " for the certificate); Ipopt's and NLopt's own numbers are not reported. Total time " << N(total, 3)
@@ -286,13 +285,13 @@ int RunDesign(const DesignFlags& flags) {
   out.WriteText("report.md", r.str());
   out.Commit();
 
-  std::cout << "design: " << (certified ? cert.status : std::string("not_certified")) << " (condition " << cert.condition
+  std::cout << "design: " << status << " (condition " << condition
             << ", objective " << design::ToString(o.search.objective) << ", " << evaluations
             << " evaluations): s* = " << N(cert.scale_margin) << " (start " << ValueText(start, o.search.objective)
             << "); " << flags.out << "/design.yaml\n";
   for (const auto& reason : cert.reasons) std::cout << "  reason: " << reason << "\n";
   // The same rule as certify's: exit 0 only when the condition holds on the configured set itself.
-  return certified && cert.status == "condition_holds" ? kExitOk : kExitNegative;
+  return cert.status == design::CertificateStatus::kConditionHolds ? kExitOk : kExitNegative;
 }
 
 std::function<int()> SetupDesign(CLI::App& parent) {

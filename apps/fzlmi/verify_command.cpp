@@ -289,11 +289,11 @@ int RunVerify(const VerifyFlags& f) {
   } else {
     cert = CertifyConfigForVerify(config_file, &settings.certified_set);
     certified_here = true;
-    if (cert.status != "condition_holds" && cert.status != "scaled_diagnostic") {
+    if (!design::ConditionHoldsOnItsSet(cert.status)) {
       std::string why;
       for (const auto& r : cert.reasons) why += (why.empty() ? "" : "; ") + r;
       throw InputError(config_file + ": certification is not possible, so there is nothing to verify (status '" +
-                       cert.status + "'" + (why.empty() ? "" : ": " + why) + ")");
+                       design::ToString(cert.status) + "'" + (why.empty() ? "" : ": " + why) + ")");
     }
   }
 

@@ -81,18 +81,19 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   if (!j.is_object()) throw InputError(name + ": expected a JSON object (a certificate.json)");
   const Reader r{name};
   CertificateView c;
-  c.status = r.Str(j, "status", "status");
-  if (c.status != "condition_holds" && c.status != "scaled_diagnostic" && c.status != "not_certified")
+  const std::string status = r.Str(j, "status", "status");
+  if (status != "condition_holds" && status != "scaled_diagnostic" && status != "not_certified")
     r.Fail("status", "must be condition_holds, scaled_diagnostic or not_certified (a scaled-set condition is never certified)");
+  c.status = design::ParseCertificateStatus(status, "status");
   const json& reasons = r.At(j, "reasons", "reasons");
   if (!reasons.is_array()) r.Fail("reasons", "expected a list");
   for (const auto& s : reasons) {
     if (!s.is_string()) r.Fail("reasons", "expected strings");
     c.reasons.push_back(s.get<std::string>());
   }
-  c.condition = r.Str(j, "condition", "condition");
-  if (c.condition != "sf" && c.condition != "ob57" && c.condition != "obd")
-    r.Fail("condition", "must be sf, ob57 or obd");
+  const std::string condition = r.Str(j, "condition", "condition");
+  if (condition != "sf" && condition != "ob57" && condition != "obd") r.Fail("condition", "must be sf, ob57 or obd");
+  c.condition = design::ParseCondition(condition);
   c.condition_form = j.contains("condition_form") && j["condition_form"].is_string() ? j["condition_form"].get<std::string>() : "";
   for (auto [key, out] : {std::pair<const char*, std::string*>{"route", &c.route}, {"mode", &c.mode}, {"set", &c.set}})
     *out = j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
@@ -100,7 +101,7 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   if (c.scale < 0) r.Fail("scale", "must be >= 0");
   c.margin = r.Num(j, "margin", "margin", true);
   const bool obs = c.observer();
-  const bool holds = c.status == "condition_holds" || c.status == "scaled_diagnostic";
+  const bool holds = design::ConditionHoldsOnItsSet(c.status);
   c.P = r.Mat(j, "P", "P", !holds);
   c.P0 = r.Mat(j, "P0", "P0", !obs || !holds);
   c.K = r.Mat(j, "K", "K", false);

@@ -223,7 +223,7 @@ EnvelopeRunSummary EnvelopeVerifier::Collect(Prepared& p, const sim::SimulationS
     *trajectory_csv = p.rec->Csv();
   }
   EnvelopeRunSummary& out = p.out;
-  out.termination = sim::ToString(sum.termination);
+  out.termination = sum.termination;
   out.t_final = sum.t_final;
   out.completed = sum.termination == sim::Termination::kCompleted;
   out.worst = p.obs->checker().worst();

@@ -263,7 +263,7 @@ std::string EnvelopeVerifyJson(const EnvelopeVerifier& v, const EnvelopeCampaign
                     {"x_hat0", Vec(run.xhat0)},
                     {"v1_0", rs.v1_initial},
                     {"v2_0", rs.v2_initial},
-                    {"termination", rs.termination},
+                    {"termination", sim::ToString(rs.termination)},
                     {"t_final", rs.t_final},
                     {"violated", rs.violated},
                     {"e_max", rs.e_max},

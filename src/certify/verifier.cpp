@@ -58,17 +58,17 @@ bool VerifySettings::IsValid(std::string* why) const {
 }
 
 CertifiedClaims ClaimsFromCertificate(const CertificateView& c, BoundForms forms) {
-  if (c.status != "condition_holds" && c.status != "scaled_diagnostic") {
+  if (!design::ConditionHoldsOnItsSet(c.status)) {
     std::string why;
     for (const auto& r : c.reasons) why += (why.empty() ? "" : "; ") + r;
-    throw InputError("the condition does not hold on the certificate's set (status '" + c.status + "'" +
+    throw InputError("the condition does not hold on the certificate's set (status '" + std::string(design::ToString(c.status)) + "'" +
                      (why.empty() ? "" : ": " + why) + "): there is nothing to verify");
   }
   const auto& b = c.bounds;
   if (!b.available)
-    throw InputError("the certificate (condition " + c.condition + ") gives no bounds to check" +
+    throw InputError("the certificate (condition " + design::ConditionName(c.condition) + ") gives no bounds to check" +
                      (b.note.empty() ? std::string() : ": " + b.note));
-  const bool observer = c.condition != "sf";
+  const bool observer = c.observer();
   const int n = static_cast<int>(c.P.rows()) / 2;
   if (c.P.rows() != 2 * n || c.P.cols() != 2 * n || n < 1) throw InputError("certificate: P must be 2n x 2n");
   if (observer && (c.P0.rows() != 2 * n || c.P0.cols() != 2 * n)) throw InputError("certificate: P0 must be 2n x 2n");
@@ -360,7 +360,7 @@ Verifier::Verifier(const sim::Scenario& scenario, const CertificateView& certifi
       e.source = set->description;
       e.coupling_lower = std::numeric_limits<double>::infinity();
       e.coupling_upper = -std::numeric_limits<double>::infinity();
-      e.input_gain = certificate_.condition == "obd";
+      e.input_gain = certificate_.condition == design::Condition::kObd;
       e.g_lower.setConstant(std::numeric_limits<double>::infinity());
       e.g_upper.setConstant(-std::numeric_limits<double>::infinity());
       for (const auto& p : set->points) {
@@ -457,7 +457,7 @@ RunSummary Verifier::Collect(Prepared& p, const sim::SimulationSummary& sum, std
     *trajectory_csv = p.rec->Csv();
   }
   RunSummary& out = p.out;
-  out.termination = sim::ToString(sum.termination);
+  out.termination = sum.termination;
   out.t_final = sum.t_final;
   out.completed = sum.termination == sim::Termination::kCompleted;
   out.transient = p.obs->checker().transient();

@@ -195,7 +195,7 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
         "(runs_placed_on_envelope)";
     j["sampling"]["model_envelope"] = env;
   }
-  j["certificate"] = {{"status", cert.status},     {"condition", cert.condition}, {"condition_form", cert.condition_form},
+  j["certificate"] = {{"status", design::ToString(cert.status)},     {"condition", design::ConditionName(cert.condition)}, {"condition_form", cert.condition_form},
                       {"route", cert.route},       {"mode", cert.mode},           {"set", cert.set},
                       {"scale", cert.scale},       {"margin", Num(cert.margin)},  {"P", Mat(cert.P)},
                       {"P0", Mat(cert.P0)},        {"K", Mat(cert.K)},            {"L", Mat(cert.L)},
@@ -224,7 +224,7 @@ std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportI
                     {"placed_on_envelope", sc.placed_on_envelope},
                     {"x0", Vec(sc.x0)},
                     {"x_hat0", Vec(sc.xhat0)},
-                    {"termination", rs.termination},
+                    {"termination", sim::ToString(rs.termination)},
                     {"t_final", rs.t_final},
                     {"transient", Num(rs.transient)},
                     {"violated", rs.violated},
@@ -282,7 +282,7 @@ std::string ReplayConfigYaml(const Verifier& v, int index, const std::string& co
   e << root;
   std::ostringstream os;
   os << "# Written by fzlmi verify: run " << index << " of the campaign with seed " << v.settings().seed
-     << " (certificate condition " << v.certificate().condition << ", scale " << v.certificate().scale << ").\n"
+     << " (certificate condition " << design::ConditionName(v.certificate().condition) << ", scale " << v.certificate().scale << ").\n"
      << "# Replay it with: fzlmi simulate worst_run.yaml\n";
   if (v.coupling_scale() < 1.0) {
     os << "# NOTE: the campaign ran this loop with the arm's input coupling scaled by " << v.coupling_scale()
@@ -450,7 +450,7 @@ void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const Report
   // report.md
   std::ostringstream md;
   md << "**Diagnostic of a scaled plant, not the real robot**: this campaign checks a scaled-set certificate (condition "
-     << v.certificate().condition << ") on the plant that certificate describes; it says nothing about the real loop "
+     << design::ConditionName(v.certificate().condition) << ") on the plant that certificate describes; it says nothing about the real loop "
      << "(certify with an envelope condition, ob_envelope or sf_envelope, for a claim about the real robot).\n\n";
   md << "# Verification campaign (diagnostic)\n\n";
   md << "Verdict: **" << (r.violated() ? "VIOLATED" : "passed") << "** (" << r.violating_runs << " of " << r.runs
@@ -459,7 +459,7 @@ void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const Report
   md << "). Seed " << r.seed << ", " << r.runs << " runs of " << Fmt(v.scenario().simulation.options.t_end)
      << " s at dt = " << Fmt(v.scenario().simulation.options.dt) << " s ("
      << sim::ToString(v.scenario().simulation.options.integrator) << ").\n\n";
-  md << "Certificate: condition `" << v.certificate().condition << "` (" << v.certificate().condition_form
+  md << "Certificate: condition `" << design::ConditionName(v.certificate().condition) << "` (" << v.certificate().condition_form
      << "), route " << v.certificate().route << ", set " << v.certificate().set << ", scale " << v.certificate().scale
      << ", margin " << Fmt(v.certificate().margin) << ". Input: `" << in.input_file << "`"
      << (in.certified_here ? " (certified by this run from the config)" : "") << "; loop from `" << in.config_file

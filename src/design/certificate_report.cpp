@@ -44,18 +44,21 @@ std::string Point(const PointReport& p) {
 
 std::string CertificateReport(const Certificate& c, const ReportContext& ctx) {
   std::ostringstream r;
-  const bool ok = c.status == "condition_holds" || c.status == "scaled_diagnostic";
-  const char* verdict = c.status == "condition_holds"     ? "the condition holds on the configured set"
-                        : c.status == "scaled_diagnostic" ? "the condition holds on the scaled set (a diagnostic: no real plant)"
-                                                          : "the condition does not hold";
-  r << "# fzlmi certify (scaled-set condition " << c.condition << "): " << c.status << "\n\n";
+  const bool ok = ConditionHoldsOnItsSet(c.status);
+  const char* verdict = c.status == CertificateStatus::kConditionHolds ? "the condition holds on the configured set"
+                        : c.status == CertificateStatus::kScaledDiagnostic
+                            ? "the condition holds on the scaled set (a diagnostic: no real plant)"
+                            : "the condition does not hold";
+  const std::string condition = ConditionName(c.condition);
+  r << "# fzlmi certify (scaled-set condition " << condition << "): " << ToString(c.status) << "\n\n";
   r << "This is a diagnostic of the paper's LMI over a set whose premises the config asserts, not a certificate of the "
        "real loop: for that, certify with an envelope condition (ob_envelope, sf_envelope; docs/derivation.md, \"The "
        "envelope certificate\").\n\n";
-  r << "Asked: does condition `" << c.condition << "` (" << c.condition_form << ") hold over the set " << c.set
-    << " (mode " << c.mode << ", " << c.points << " points) scaled by " << N(c.scale) << ", route " << c.route
+  r << "Asked: does condition `" << condition << "` (" << c.condition_form << ") hold over the set " << c.set
+    << " (mode " << ToString(c.mode) << ", " << c.points << " points) scaled by " << N(c.scale) << ", route "
+    << ToString(c.route)
     << "? Command: `" << ctx.command << "`.\n\n";
-  r << "Verdict: **" << c.status << "** (" << verdict << "). Scale margin s* = **" << N(c.scale_margin) << "**"
+  r << "Verdict: **" << ToString(c.status) << "** (" << verdict << "). Scale margin s* = **" << N(c.scale_margin) << "**"
     << (c.scale_margin >= 1.0 ? " (>= 1: the condition holds on the whole configured set)"
                               : " (< 1: it holds only on the set shrunk by this factor)")
     << "; LMI margin t* = " << N(c.margin) << ".\n\n";
@@ -71,7 +74,7 @@ std::string CertificateReport(const Certificate& c, const ReportContext& ctx) {
            "K, L with a larger s*. ";
     else
       r << "Not even the nominal loop is certified with this Lyapunov structure: change the gains (`fzlmi design`). ";
-    if (c.condition == "ob57") r << "Condition ob57 is the printed (57), kept for comparison; `obd` is the re-derived one.";
+    if (c.condition == Condition::kOb57) r << "Condition ob57 is the printed (57), kept for comparison; `obd` is the re-derived one.";
     r << "\n";
   }
   if (!c.reasons.empty()) {
@@ -80,7 +83,7 @@ std::string CertificateReport(const Certificate& c, const ReportContext& ctx) {
   }
   r << "\n## Margins\n\n";
   r << "| quantity | value |\n|---|---|\n";
-  r << "| LMI margin t* (" << (c.route == "synthesis" ? "SPEC normalisation, max t" : "min eigenvalue / max(|P|, |P0|)")
+  r << "| LMI margin t* (" << (c.route == Route::kSynthesis ? "SPEC normalisation, max t" : "min eigenvalue / max(|P|, |P0|)")
     << ") | " << N(c.margin, 8) << " |\n";
   r << "| smallest eigenvalue of the condition over the set at (P, P0) | " << N(c.min_eigenvalue, 8) << " |\n";
   r << "| scale margin s* (" << c.scale_method << ", to 1e-4) | " << N(c.scale_margin, 8) << " (no certificate found at "
@@ -102,7 +105,7 @@ std::string CertificateReport(const Certificate& c, const ReportContext& ctx) {
   if (!c.bounds.available) {
     r << c.bounds.note << ".\n";
   } else {
-    const bool obs = c.condition != "sf";
+    const bool obs = UsesObserver(c.condition);
     r << c.bounds.note << ".\n\n| bound | printed form | corrected (docs/derivation.md) |\n|---|---|---|\n";
     r << "| " << (obs ? "|z| region where dV/dt may be >= 0" : "|e| region where dV/dt may be >= 0") << " | "
       << (obs ? "(51) " : "(30) ") << N(c.bounds.printed_error) << " | " << N(c.bounds.region_radius) << " |\n";
@@ -131,7 +134,7 @@ std::vector<std::string> WriteCertificatePlots(const Certificate& c,
   std::vector<std::string> names;
   {
     io::PlotFigure f;
-    f.title = "Smallest eigenvalue of condition " + c.condition + " at the certificate (scale " + N(c.scale) + ")";
+    f.title = "Smallest eigenvalue of condition " + ConditionName(c.condition) + " at the certificate (scale " + N(c.scale) + ")";
     f.enhanced = false;
     f.columns = 2;
     io::PlotPanel a;

@@ -88,8 +88,23 @@ Eigen::MatrixXd Assemble(const lmi::SdpBlock& b, const Eigen::VectorXd& x) {
 
 }  // namespace
 
-bool ConditionHoldsOnItsSet(const std::string& status) {
-  return status == "condition_holds" || status == "scaled_diagnostic";
+void DecideCertificateStatus(const CertifyOptions& o, Certificate* c) {
+  Certificate& cert = *c;
+  if (o.route == Route::kSynthesis && !(cert.margin > o.margin_tolerance))
+    cert.reasons.push_back("the LMI margin t* = " + Num(cert.margin) + " is not above " + Num(o.margin_tolerance) +
+                           ": no strictly feasible (P, P0) on the set at scale " + Num(o.scale));
+  if (!cert.verification.passed)
+    cert.reasons.push_back("verification failed: smallest eigenvalue " + Num(cert.verification.min_eigenvalue));
+  for (const auto& r : cert.rechecks)
+    if (!r.passed) cert.reasons.push_back("re-check on " + r.set + " failed: smallest eigenvalue " + Num(r.min_eigenvalue));
+  // s* is the factor the certificate proves; it must reach the asked one on either route
+  // (on the synthesis route t* > 0 at the asked factor implies it, up to s*'s tolerance).
+  if (cert.reasons.empty() && !(cert.scale_margin >= o.scale * (1.0 - 1e-9)))
+    cert.reasons.push_back("the scale margin s* = " + Num(cert.scale_margin) + " is below the asked factor " +
+                           Num(o.scale));
+  cert.status = !cert.reasons.empty() ? CertificateStatus::kNotCertified
+                : o.scale != 1.0      ? CertificateStatus::kScaledDiagnostic
+                                      : CertificateStatus::kConditionHolds;
 }
 
 Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs& bounds, const CertifyOptions& o,
@@ -105,11 +120,11 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
   const Condition c = o.condition;
   const bool obs = UsesObserver(c);
   Certificate cert;
-  cert.condition = ConditionName(c);
+  cert.condition = c;
   cert.condition_form = c == Condition::kSf    ? "(53)-(54) by Schur complement (paper-notes 5)"
                         : c == Condition::kOb57 ? "(55)-(57) exactly as printed, symmetrised (not a valid dV/dt form)"
                                                 : "re-derived observer condition (D8) of docs/derivation.md";
-  cert.route = ToString(o.route);
+  cert.route = o.route;
   cert.mode = set.mode;
   cert.set = set.description;
   cert.points = static_cast<int>(set.points.size());
@@ -159,7 +174,6 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
     v0.t = 0.0;
     if (!obs) v0.P0 = Eigen::MatrixXd();
     const Eigen::VectorXd x = PackSpecVariables(c, v0);
-    const size_t nnorm = obs ? 4 : 2;
     // Rigorous: every block re-assembled with a bound on the rounding of the assembly and
     // its smallest eigenvalue bounded from below by Rump's shifted Cholesky.
     const lmi::PrimalVerification pv = lmi::VerifyPrimal(problem, x);
@@ -168,8 +182,7 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
     int blocks = 0;
     bool all_bounded = true;
     for (size_t b = 0; b < problem.blocks.size(); ++b) {
-      const bool upper_norm = (obs && (b == 2 || b == 3)) || (!obs && b == 1);
-      if (b < nnorm && upper_norm) continue;
+      if (IsUpperNormalisationBlock(problem.blocks[b])) continue;
       const lmi::BlockVerification& bv = pv.blocks[b];
       if (!bv.has_bound) all_bounded = false;
       lo = std::min(lo, bv.has_bound ? bv.bound : -std::numeric_limits<double>::infinity());
@@ -223,23 +236,14 @@ Certificate Certify(const LambdaSet& set, const Gains& gains, const BoundInputs&
   cert.bounds = ComputeUltimateBounds(c, all, lm, v.P, P0u, o.scale, bounds);
   cert.assumptions = BoundAssumptions(c, bounds);
   cert.assumptions.insert(cert.assumptions.begin(),
-                          set.mode == "vertex"
+                          set.mode == UncertaintyMode::kVertex
                               ? "the condition is multi-affine in the box entries, so the vertices cover the box"
                               : "grid mode: the condition is imposed at the grid points and re-checked on finer sets, "
                                 "not proved between them");
 
   // Verdict.
   for (const auto& r : extra_reasons) cert.reasons.push_back(r);
-  if (o.route == Route::kSynthesis && !(cert.margin > o.margin_tolerance))
-    cert.reasons.push_back("the LMI margin t* = " + Num(cert.margin) + " is not above " + Num(o.margin_tolerance) +
-                           ": no strictly feasible (P, P0) on the set at scale " + Num(o.scale));
-  if (!cert.verification.passed)
-    cert.reasons.push_back("verification failed: smallest eigenvalue " + Num(cert.verification.min_eigenvalue));
-  for (const auto& r : cert.rechecks)
-    if (!r.passed) cert.reasons.push_back("re-check on " + r.set + " failed: smallest eigenvalue " + Num(r.min_eigenvalue));
-  if (cert.reasons.empty() && cert.scale_margin < o.scale * (1.0 - 1e-9) && o.route == Route::kLyapunov)
-    cert.reasons.push_back("scale margin " + Num(cert.scale_margin) + " below the asked scale");
-  cert.status = !cert.reasons.empty() ? "not_certified" : (o.scale != 1.0 ? "scaled_diagnostic" : "condition_holds");
+  DecideCertificateStatus(o, &cert);
   cert.assumptions.push_back(
       "a scaled-set condition: the set, eps0, omega0 and q0 are the config's, not enclosed over an operating envelope, "
       "and nothing shows that the loop stays where they hold; it is a diagnostic of the paper's LMI, not a certificate "
@@ -386,12 +390,12 @@ ApproximationErrorReport ApproximationFromJson(const json& j) {
 
 std::string CertificateToJson(const Certificate& c) {
   json j;
-  j["status"] = c.status;
+  j["status"] = ToString(c.status);
   j["reasons"] = c.reasons;
-  j["condition"] = c.condition;
+  j["condition"] = ConditionName(c.condition);
   j["condition_form"] = c.condition_form;
-  j["route"] = c.route;
-  j["mode"] = c.mode;
+  j["route"] = ToString(c.route);
+  j["mode"] = ToString(c.mode);
   j["set"] = c.set;
   j["points"] = c.points;
   j["scale"] = c.scale;
@@ -419,7 +423,7 @@ std::string CertificateToJson(const Certificate& c) {
                   {"passed", r.passed}, {"worst_point", PointJson(r.worst)}});
   j["rechecks"] = rc;
   const UltimateBounds& b = c.bounds;
-  const bool obs = c.condition != "sf";
+  const bool obs = UsesObserver(c.condition);
   json bj = {{"available", b.available},
              {"note", b.note},
              {"e", b.available ? JNum(b.error) : json(nullptr)},
@@ -466,15 +470,18 @@ Certificate CertificateFromJson(const std::string& text) {
   if (!j.is_object()) throw InputError("certificate: expected a JSON object");
   try {
     Certificate c;
-    c.status = GetStr(j, "status");
-    if (c.status != "condition_holds" && c.status != "scaled_diagnostic" && c.status != "not_certified")
-      throw InputError("certificate: key 'status' must be condition_holds, scaled_diagnostic or not_certified");
+    c.status = ParseCertificateStatus(GetStr(j, "status"), "certificate: key 'status'");
     c.reasons = j.at("reasons").get<std::vector<std::string>>();
-    c.condition = GetStr(j, "condition");
-    ParseCondition(c.condition);
+    const std::string condition = GetStr(j, "condition");
+    if (condition != "sf" && condition != "ob57" && condition != "obd")
+      throw InputError("certificate: key 'condition' must be sf, ob57 or obd");
+    c.condition = ParseCondition(condition);
     c.condition_form = GetStr(j, "condition_form");
-    c.route = GetStr(j, "route");
-    c.mode = GetStr(j, "mode");
+    const std::string route = GetStr(j, "route");
+    if (route != "synthesis" && route != "lyapunov")
+      throw InputError("certificate: key 'route' must be synthesis or lyapunov");
+    c.route = ParseRoute(route);
+    c.mode = ParseUncertaintyMode(GetStr(j, "mode"), "certificate: key 'mode'");
     c.set = GetStr(j, "set");
     c.points = j.at("points").get<int>();
     c.scale = GetNum(j, "scale");
@@ -511,7 +518,7 @@ Certificate CertificateFromJson(const std::string& text) {
     c.bounds.note = GetStr(b, "note");
     c.bounds.error = GetNum(b, "e");
     c.bounds.torque = GetNum(b, "u");
-    c.bounds.state = c.condition == "sf" ? c.bounds.error : GetNum(b, "z");
+    c.bounds.state = !UsesObserver(c.condition) ? c.bounds.error : GetNum(b, "z");
     c.bounds.region_radius = GetNum(b, "region_radius");
     c.bounds.printed_error = GetNum(b.at("printed"), "e");
     c.bounds.printed_torque = GetNum(b.at("printed"), "u");

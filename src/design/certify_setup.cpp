@@ -81,7 +81,8 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
   s.gains.observer = ctrl.L;
 
   // The uncertainty set: a SPEC grid (--grid) or the config's section.
-  std::string mode = flags.mode;
+  std::optional<UncertaintyMode> mode;
+  if (!flags.mode.empty()) mode = ParseUncertaintyMode(flags.mode, "--mode");
   if (!flags.grid.empty()) {
     root.Skip("uncertainty_set");
     const GridSpec g = ParseGridSpec(flags.grid);
@@ -94,7 +95,7 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     s.notes.push_back("the set is SPEC's grid " + g.text + " (../shared/bench/SPEC.md), not the config's uncertainty_set");
     s.approximation.source = "spec_grid";
     s.approximation.eps0 = Eigen::VectorXd::Constant(n, 0.1);
-    if (mode.empty()) mode = "grid";
+    if (!mode) mode = UncertaintyMode::kGrid;
   } else {
     UncertaintySetConfig uc = ReadUncertaintySetConfig(root["uncertainty_set"], n);
     if (uc.eps_source == "fitted") {
@@ -115,7 +116,7 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
       s.approximation.source = "given";
       s.approximation.eps0 = uc.eps0;
     }
-    if (mode.empty()) mode = uc.mode;
+    if (!mode) mode = uc.mode;
     ModelCheck check;
     // d_i = 1/g-hat_i in [1/g_M,i, 1/g_m,i] joint by joint (paper-notes 8).
     const Eigen::VectorXd lo = ctrl.GLowerJoints(), hi = ctrl.GUpperJoints();
@@ -140,18 +141,17 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
       s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(uc.eps0) + " (given in the config)");
     }
   }
-  if (mode.empty()) {
+  if (!mode) {
     // sf and obd are multi-affine in the box entries: their vertices cover the box exactly, a
     // grid covers only its points (issue 12 item 4). (57) is not: its default stays the grid.
     const bool multi_affine = o.condition == Condition::kSf || o.condition == Condition::kObd;
-    mode = multi_affine ? "vertex" : "grid";
+    mode = multi_affine ? UncertaintyMode::kVertex : UncertaintyMode::kGrid;
     s.notes.push_back(std::string("uncertainty_set.mode not given: ") +
                       (multi_affine ? "vertex (the default for sf and obd, exact over the box bounding the points)"
                                     : "grid (the default for ob57, which is not multi-affine in the entries)"));
   }
-  if (mode == "vertex") s.set = BoundingBoxVertices(s.set, o.condition);
-  else if (mode != "grid") throw InputError("--mode " + mode + ": expected grid or vertex");
-  s.mode = mode;
+  if (*mode == UncertaintyMode::kVertex) s.set = BoundingBoxVertices(s.set, o.condition);
+  s.mode = *mode;
   return s;
 }
 

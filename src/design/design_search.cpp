@@ -30,7 +30,7 @@ double RefinementScale(const GainEvaluation& e, const GainSearchOptions& o) {
   // At s* the best gains' t* is ~0; a positive t there after the refinement certifies a
   // larger factor. (Above s*, t* of SPEC's normalisation tends to 0 from below as P -> 0,
   // which leaves the barrier problem nothing to gain: tried, docs/design.md.)
-  if (o.objective == DesignObjective::kScaleMargin) return e.status == "ok" ? e.scale_margin : 0.0;
+  if (o.objective == DesignObjective::kScaleMargin) return e.status == EvaluationStatus::kOk ? e.scale_margin : 0.0;
   return o.scale;
 }
 
@@ -54,7 +54,7 @@ GainSearchResult DesignGains(const Gains& start, const LambdaSet& set, const Bou
     for (int round = 0; round < o.refine_rounds; ++round) {
       const GainEvaluation from = res.best;
       const double sigma = RefinementScale(from, o.search);
-      if (from.status != "ok" || !(sigma > 0.0) || map.size() == 0) {
+      if (from.status != EvaluationStatus::kOk || !(sigma > 0.0) || map.size() == 0) {
         ph.termination = map.size() == 0 ? "no free gain" : "no certified start to refine from";
         break;
       }

@@ -12,6 +12,15 @@
 
 namespace fzlmi::design {
 
+const char* ToString(EvaluationStatus s) {
+  switch (s) {
+    case EvaluationStatus::kOk: return "ok";
+    case EvaluationStatus::kNotHurwitz: return "not_hurwitz";
+    case EvaluationStatus::kSolverFailed: return "solver_failed";
+  }
+  return "?";
+}
+
 const char* ToString(DesignObjective o) {
   switch (o) {
     case DesignObjective::kScaleMargin: return "scale_margin";
@@ -109,7 +118,7 @@ GainEvaluation GainEvaluator::Evaluate(const Gains& gains, const std::string& ph
   GainEvaluation e;
   e.gains = gains;
   e.phase = phase;
-  e.status = "ok";
+  e.status = EvaluationStatus::kOk;
   e.bound = std::numeric_limits<double>::infinity();
   const Condition c = o_.condition;
   const bool obs = UsesObserver(c);
@@ -118,7 +127,7 @@ GainEvaluation GainEvaluator::Evaluate(const Gains& gains, const std::string& ph
     e.abscissa = SpectralAbscissa(lm, obs);
     if (!(e.abscissa < 0.0)) {
       // Graded, so that a local method is pushed back towards stable loops.
-      e.status = "not_hurwitz";
+      e.status = EvaluationStatus::kNotHurwitz;
       e.message = std::string(obs ? "Ac or A0" : "Ac") + " is not Hurwitz (spectral abscissa " +
                   std::to_string(e.abscissa) + ")";
       e.score = kPenaltyScore * (1.0 + std::min(e.abscissa, 1e6));
@@ -160,12 +169,12 @@ GainEvaluation GainEvaluator::Evaluate(const Gains& gains, const std::string& ph
       }
     }
   } catch (const std::exception& ex) {
-    e.status = "solver_failed";
+    e.status = EvaluationStatus::kSolverFailed;
     e.message = ex.what();
     e.score = kPenaltyScore;
   }
   if (!std::isfinite(e.score)) {
-    e.status = "solver_failed";
+    e.status = EvaluationStatus::kSolverFailed;
     e.message = "the inner problem gave a non-finite value";
     e.score = kPenaltyScore;
   }
@@ -306,7 +315,7 @@ GainSearchResult SearchGains(const Gains& start, const GainEvaluator& ev) {
     ph.best = ev.Evaluate(start, "start");
     ph.evaluations = 1;
     ph.seconds = Seconds(t0);
-    ph.termination = ph.best.status;
+    ph.termination = ToString(ph.best.status);
     res.history.push_back(ph.best);
     res.best = ph.best;
     res.phases.push_back(ph);

@@ -60,6 +60,10 @@ lmi::SdpBlock PointBlock(Condition condition, const ConditionForm& form, int m, 
 
 }  // namespace
 
+bool IsUpperNormalisationBlock(const lmi::SdpBlock& block) {
+  return block.label == kUpperNormalisationP || block.label == kUpperNormalisationP0;
+}
+
 lmi::SdpProblem BuildMarginProblem(Condition condition, const LambdaSet& set, const Gains& gains,
                                    const MarginProblemOptions& options) {
   const LoopMatrices lm = LoopMatrices::From(gains);
@@ -77,10 +81,10 @@ lmi::SdpProblem BuildMarginProblem(Condition condition, const LambdaSet& set, co
   const int t_var = p.num_vars;  // 1-based
   p.c = Eigen::VectorXd::Zero(p.num_vars);
   p.c(p.num_vars - 1) = -1.0;
-  p.blocks.push_back(NormalisationBlock(m, 0, 1.0, 1.0, 0.0, t_var, "P - tI"));
-  if (obs) p.blocks.push_back(NormalisationBlock(m, tri, 1.0, 1.0, 0.0, t_var, "P0 - tI"));
-  p.blocks.push_back(NormalisationBlock(m, 0, -1.0, 0.0, 1.0, t_var, "I - P"));
-  if (obs) p.blocks.push_back(NormalisationBlock(m, tri, -1.0, 0.0, 1.0, t_var, "I - P0"));
+  p.blocks.push_back(NormalisationBlock(m, 0, 1.0, 1.0, 0.0, t_var, kLowerNormalisationP));
+  if (obs) p.blocks.push_back(NormalisationBlock(m, tri, 1.0, 1.0, 0.0, t_var, kLowerNormalisationP0));
+  p.blocks.push_back(NormalisationBlock(m, 0, -1.0, 0.0, 1.0, t_var, kUpperNormalisationP));
+  if (obs) p.blocks.push_back(NormalisationBlock(m, tri, -1.0, 0.0, 1.0, t_var, kUpperNormalisationP0));
   const Eigen::MatrixXd J = MarginMatrix(condition, n);
   p.blocks.reserve(p.blocks.size() + set.points.size() + 1);
   for (size_t k = 0; k < set.points.size(); ++k) {

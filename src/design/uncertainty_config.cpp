@@ -36,7 +36,8 @@ int CountKey(const io::ConfigNode& node, const std::string& key, long long fallb
 UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n) {
   UncertaintySetConfig c;
   // Not written: the caller's default (vertex for the multi-affine sf and obd, certify_setup).
-  c.mode = node.Has("mode") ? node.Choice("mode", {"grid", "vertex"}) : std::string();
+  if (node.Has("mode"))
+    c.mode = node.Choice("mode", {"grid", "vertex"}) == "vertex" ? UncertaintyMode::kVertex : UncertaintyMode::kGrid;
   const io::ConfigNode coupling = node["coupling"];
   c.coupling_source = coupling.Choice("source", {"model", "bounds"});
   if (c.coupling_source == "model") {
@@ -253,7 +254,7 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
   if (cfg.eps0.size() != n) throw InputError("uncertainty set: eps0 must have one entry per joint");
   LambdaSet set;
   set.n = n;
-  set.mode = "grid";
+  set.mode = UncertaintyMode::kGrid;
   NameCoordinates(&set, cfg, n);
   std::vector<std::vector<double>> axes;
   for (int i = 0; i < n; ++i) axes.push_back(UniformGrid(-cfg.eps0(i), cfg.eps0(i), Refined(cfg.eps_samples, refine)));
@@ -331,7 +332,7 @@ LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robo
   std::uniform_real_distribution<double> U(0.0, 1.0);
   LambdaSet set;
   set.n = n;
-  set.mode = "random";
+  set.mode = UncertaintyMode::kRandom;
   NameCoordinates(&set, cfg, n);
   const int off = n * (n - 1) / 2;
   for (int k = 0; k < count; ++k) {
@@ -390,7 +391,7 @@ LambdaSet RandomSpecSamples(const GridSpec& spec, int count, unsigned seed) {
     const double h0 = n > 1 ? 1.0 / (n - 1) : 0.0;
     LambdaSet set;
     set.n = n;
-    set.mode = "random";
+    set.mode = UncertaintyMode::kRandom;
     set.coordinate_names = base.coordinate_names;
     for (int k = 0; k < count; ++k) {
       UncertaintyPoint p;
@@ -413,7 +414,7 @@ LambdaSet RandomSpecSamples(const GridSpec& spec, int count, unsigned seed) {
   }
   LambdaSet set;
   set.n = 2;
-  set.mode = "random";
+  set.mode = UncertaintyMode::kRandom;
   set.coordinate_names = {"delta", "eps1", "eps2", "d1", "d2"};
   for (int k = 0; k < count; ++k) {
     const double delta = std::numbers::pi * U(gen);
@@ -465,7 +466,7 @@ LambdaSet BoundingBoxVertices(const LambdaSet& set, Condition c) {
   std::vector<std::vector<double>> axes;
   LambdaSet out;
   out.n = n;
-  out.mode = "vertex";
+  out.mode = UncertaintyMode::kVertex;
   for (const auto& k : coords) {
     axes.push_back(k.lo == k.hi ? std::vector<double>{k.lo} : std::vector<double>{k.lo, k.hi});
     out.coordinate_names.push_back(k.name);

@@ -8,6 +8,21 @@
 
 namespace fzlmi::design {
 
+const char* ToString(UncertaintyMode m) {
+  switch (m) {
+    case UncertaintyMode::kGrid: return "grid";
+    case UncertaintyMode::kVertex: return "vertex";
+    case UncertaintyMode::kRandom: return "random";
+  }
+  return "?";
+}
+
+UncertaintyMode ParseUncertaintyMode(const std::string& text, const std::string& what) {
+  if (text == "grid") return UncertaintyMode::kGrid;
+  if (text == "vertex") return UncertaintyMode::kVertex;
+  throw InputError(what + " " + text + ": expected grid or vertex");
+}
+
 Eigen::MatrixXd ScaledLambda(const UncertaintyPoint& p, double s) { return s * p.H * p.d.asDiagonal(); }
 
 Eigen::MatrixXd ScaledDelta(const UncertaintyPoint& p, double s) {
@@ -132,7 +147,7 @@ namespace {
 LambdaSet MakePaperGrid(const GridSpec& spec) {
   LambdaSet set;
   set.n = 2;
-  set.mode = "grid";
+  set.mode = UncertaintyMode::kGrid;
   set.description = spec.text;
   set.coordinate_names = {"delta", "eps1", "eps2", "d1", "d2"};
   const double m1 = 1, m2 = 1, l1 = 1, l2 = 1;
@@ -170,7 +185,7 @@ LambdaSet MakeHaltonGrid(const GridSpec& spec) {
   const double h0 = n > 1 ? 1.0 / (n - 1) : 0.0;
   LambdaSet set;
   set.n = n;
-  set.mode = "grid";
+  set.mode = UncertaintyMode::kGrid;
   set.description = spec.text;
   auto name = [](const char* stem, int a, int b = -1) {
     std::string s(stem);

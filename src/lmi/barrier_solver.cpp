@@ -462,8 +462,7 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
                                                                   : Eigen::VectorXd(L.s0 * L.sc * L.c);
   double tau = 1.0;
   std::vector<double> w(nb, 1.0);
-  std::string msg;
-  bool ok = true;
+  internal::CentreOutcome centre{SolverStatus::kOptimal, ""};
   double obj = 0.0;
   auto objective = [&]() {
     double v = lin.dot(e.x);
@@ -475,13 +474,12 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
   for (int outer = 0;; ++outer) {
     for (int b = 0; b < nb; ++b) w[b] = is_g[b] ? tau : 1.0;
     const int remaining = std::max(1, o.max_iterations - s.iterations);
-    ok = e.Centre(tau * lin, w, remaining, &s.iterations, &msg);
-    if (!ok) break;
+    centre = e.Centre(tau * lin, w, remaining, &s.iterations);
+    if (!centre.centred()) break;
     obj = objective();
     if (n_f == 0 || double(n_f) / tau <= o.gap_tolerance * std::max(1.0, std::abs(obj))) break;
     if (s.iterations >= o.max_iterations) {
-      ok = false;
-      msg = "iteration limit reached";
+      centre = {SolverStatus::kIterationLimit, "iteration limit reached"};
       break;
     }
     tau *= 20.0;
@@ -508,15 +506,13 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
   s.relative_gap = s.gap / std::max(1.0, std::abs(s.objective));
   s.primal_residual = 0.0;
   s.dual_residual = 0.0;
-  if (ok) {
+  if (centre.centred()) {
     s.status = SolverStatus::kOptimal;
     s.message = mode == SolveMode::kAnalyticCentre ? "analytic centre found (Newton decrement below tolerance)"
                                                    : "MAXDET optimum: barrier gap n_F / tau within tolerance";
   } else {
-    s.status = msg == "iteration limit reached" || msg == "Newton step limit reached" ? SolverStatus::kIterationLimit
-               : msg.rfind("the iterates diverge", 0) == 0                          ? SolverStatus::kUnbounded
-                                                                                     : SolverStatus::kNumericalFailure;
-    s.message = msg;
+    s.status = centre.status;
+    s.message = centre.message;
   }
   s.total_s = Since(t_start);
   return res;

@@ -887,8 +887,9 @@ double PdEngine::BlockLogDet(int b) {
   return s;
 }
 
-bool PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& weights, int max_steps,
-                      int* iterations, std::string* message) {
+CentreOutcome PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& weights, int max_steps,
+                               int* iterations) {
+  auto fail = [](SolverStatus status, std::string message) { return CentreOutcome{status, std::move(message)}; };
   barrier_weights_ = &weights;
   const int nb = static_cast<int>(L.blocks.size());
   auto phi = [&](bool* feasible) {
@@ -906,18 +907,12 @@ bool PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& wei
     return s;
   };
   bool feas = false;
-  if (!SetSlackFromX()) {
-    *message = "the starting point is not strictly feasible";
-    return false;
-  }
+  if (!SetSlackFromX()) return fail(SolverStatus::kNumericalFailure, "the starting point is not strictly feasible");
   double f = phi(&feas);
   Eigen::VectorXd x0(L.m), g(L.m);
   for (int step = 0; step < max_steps; ++step) {
     ++*iterations;
-    if (!FactorBlocks(true)) {
-      *message = "lost strict feasibility";
-      return false;
-    }
+    if (!FactorBlocks(true)) return fail(SolverStatus::kNumericalFailure, "lost strict feasibility");
     // Gradient: lin_i - sum_b w_b <F_i, Z_b^-1>.
     const int K = chunks_.count();
     const int m = L.m;
@@ -936,16 +931,13 @@ bool PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& wei
     }
     for (int i : L.unused_vars) g[i] = 0.0;
     bool reg = false;
-    if (!schur_.Factor(&reg)) {
-      *message = "the barrier Hessian could not be factorised";
-      return false;
-    }
+    if (!schur_.Factor(&reg)) return fail(SolverStatus::kNumericalFailure, "the barrier Hessian could not be factorised");
     rhs_ = -g;
     schur_.Solve(rhs_, &dx_);
     const double dec2 = -g.dot(dx_);
     if (dec2 / 2.0 <= 1e-14 * std::max(1.0, std::abs(f))) {
       Measure();
-      return true;
+      return {SolverStatus::kOptimal, "the Newton decrement is below tolerance"};
     }
     // Backtracking line search (Armijo), damped Newton.
     x0 = x;
@@ -968,16 +960,16 @@ bool PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& wei
       SetSlackFromX();
       // No decrease at machine precision: x is the centre to working accuracy.
       Measure();
-      return dec2 / 2.0 <= 1e-8 * std::max(1.0, std::abs(f));
+      if (dec2 / 2.0 <= 1e-8 * std::max(1.0, std::abs(f)))
+        return {SolverStatus::kOptimal, "no decrease at machine precision: the centre to working accuracy"};
+      return fail(SolverStatus::kNumericalFailure, "the line search found no decrease");
     }
-    if (!x.allFinite() || x.lpNorm<Eigen::Infinity>() > 1e15) {
-      *message = "the iterates diverge: the barrier has no minimiser (unbounded set or objective)";
-      return false;
-    }
+    if (!x.allFinite() || x.lpNorm<Eigen::Infinity>() > 1e15)
+      return fail(SolverStatus::kUnbounded,
+                  "the iterates diverge: the barrier has no minimiser (unbounded set or objective)");
   }
-  *message = "Newton step limit reached";
   Measure();
-  return false;
+  return fail(SolverStatus::kIterationLimit, "Newton step limit reached");
 }
 
 }  // namespace fzlmi::lmi::internal

@@ -58,6 +58,15 @@ struct PdOutcome {
   bool sparse = false;
 };
 
+/// How PdEngine::Centre ended: kOptimal (x is the centre to the tolerance), kIterationLimit,
+/// kUnbounded (the iterates diverge: the barrier has no minimiser) or kNumericalFailure
+/// (strict feasibility lost, the Hessian not factorisable, no decrease), with a message.
+struct CentreOutcome {
+  SolverStatus status = SolverStatus::kNumericalFailure;
+  std::string message;
+  bool centred() const { return status == SolverStatus::kOptimal; }
+};
+
 class PdEngine {
  public:
   PdEngine(const SdpLayout& layout, const BarrierSolverOptions& options);
@@ -66,10 +75,10 @@ class PdEngine {
   /// final iterate (or the certificate, see PdOutcome::status).
   PdOutcome RunPrimalDual();
   /// Damped Newton on phi(x) = lin^T x - sum_b w_b log det F_b(x) from a strictly
-  /// feasible x (set by the caller); weights per block. Returns false when x is not
-  /// strictly feasible. Newton steps are added to *iterations.
-  bool Centre(const Eigen::VectorXd& lin, const std::vector<double>& weights, int max_steps, int* iterations,
-              std::string* message);
+  /// feasible x (set by the caller); weights per block. Newton steps are added to
+  /// *iterations.
+  CentreOutcome Centre(const Eigen::VectorXd& lin, const std::vector<double>& weights, int max_steps,
+                       int* iterations);
   bool sparse() const { return schur_.sparse(); }
   int threads() const { return threads_; }
   double timing_schur = 0, timing_factor = 0, timing_line = 0;

@@ -35,10 +35,10 @@ TEST(CertificateView, ReadsWhatTheDesignLibraryWrites) {
   const design::Certificate c =
       design::Certify(design::MakeSpecGrid(design::ParseGridSpec("paper:5,2,2")), design::Gains{sc.controller.K, sc.controller.L},
                       b, o, none, {}, {});
-  ASSERT_EQ(c.status, "scaled_diagnostic");
+  ASSERT_EQ(c.status, design::CertificateStatus::kScaledDiagnostic);
   const CertificateView v = ReadCertificateJson(design::CertificateToJson(c), "x.json");
   EXPECT_EQ(v.status, c.status);
-  EXPECT_EQ(v.condition, "sf");
+  EXPECT_EQ(v.condition, design::Condition::kSf);
   EXPECT_FALSE(v.observer());
   EXPECT_DOUBLE_EQ(v.scale, c.scale);
   EXPECT_TRUE(v.P.isApprox(c.P, 1e-15));

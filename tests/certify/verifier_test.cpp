@@ -39,7 +39,7 @@ CertificateView SfCertificate() { return testing::SfCertificate(); }
 
 TEST(Verifier, CorrectStateFeedbackCertificatePasses200Runs) {
   const CertificateView cert = SfCertificate();
-  ASSERT_EQ(cert.status, "scaled_diagnostic");
+  ASSERT_EQ(cert.status, design::CertificateStatus::kScaledDiagnostic);
   ASSERT_TRUE(cert.bounds.available);
   const CampaignResult r = Campaign(cert, 200, 2);
   EXPECT_EQ(r.runs, 200);
@@ -112,7 +112,7 @@ TEST(Verifier, TooSmallTorqueAndDecreaseClaimsAreCaught) {
 TEST(Verifier, PrintedConditionWhereItDoesNotHoldIsRefused) {
   // (57) on the paper's grid has t* = 0 (SPEC: "degenerate"): not certified, so refused.
   const CertificateView cert = testing::Fixture("paper_ob57_certificate.json");
-  ASSERT_EQ(cert.condition, "ob57");
+  ASSERT_EQ(cert.condition, design::Condition::kOb57);
   ASSERT_FALSE(design::ConditionHoldsOnItsSet(cert.status));
   const sim::Scenario sc = testing::PaperScenario();
   try {
@@ -127,7 +127,7 @@ TEST(Verifier, ObserverCertificateWithTheWrongLyapunovMatricesIsCaught) {
   // An obd certificate whose P0 is replaced by a (57)-style guess keeps its claims: the
   // decrease inequality of the derivation then fails along the runs.
   CertificateView cert = testing::ObdCertificate();
-  ASSERT_EQ(cert.status, "scaled_diagnostic");
+  ASSERT_EQ(cert.status, design::CertificateStatus::kScaledDiagnostic);
   const CampaignResult good = Campaign(cert, 8, 2);
   EXPECT_FALSE(good.violated());
   // At scale 0.05 the certificate covers only 5 % of the input-gain error Delta, which the
@@ -195,8 +195,8 @@ TEST(Verifier, BatchedCampaignEqualsTheRunsOneByOneForAnyJobs) {
     ASSERT_EQ(b.per_run.size(), 10u);
     for (int i = 0; i < 10; ++i) {
       const RunSummary single = v.RunOne(i);
-      ExpectSameRun(a.per_run[static_cast<size_t>(i)], single, cert.condition + " run " + std::to_string(i));
-      ExpectSameRun(b.per_run[static_cast<size_t>(i)], single, cert.condition + " jobs 2 run " + std::to_string(i));
+      ExpectSameRun(a.per_run[static_cast<size_t>(i)], single, design::ConditionName(cert.condition) + " run " + std::to_string(i));
+      ExpectSameRun(b.per_run[static_cast<size_t>(i)], single, design::ConditionName(cert.condition) + " jobs 2 run " + std::to_string(i));
     }
     EXPECT_GT(a.per_run[0].worst[0].samples, 900);
   }

@@ -262,8 +262,8 @@ TEST(ApproximationFitConfig, FittedSourceSetsTheEpsAxis) {
   EXPECT_TRUE(noted);
   // The record survives certificate.json.
   Certificate c;
-  c.status = "condition_holds";
-  c.condition = "sf";
+  c.status = CertificateStatus::kConditionHolds;
+  c.condition = Condition::kSf;
   c.approximation_error = s.approximation;
   c.P = c.P0 = c.K = c.L = Eigen::MatrixXd::Identity(2, 2);
   const Certificate back = CertificateFromJson(CertificateToJson(c));

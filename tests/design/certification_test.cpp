@@ -39,7 +39,7 @@ Gains OneJoint(double kp, double kd, double l1 = 50, double l2 = 2500) {
 LambdaSet SinglePoint(double h, double d, double gstar) {
   LambdaSet s;
   s.n = 1;
-  s.mode = "grid";
+  s.mode = UncertaintyMode::kGrid;
   s.description = "one point";
   s.coordinate_names = {"h"};
   UncertaintyPoint p;
@@ -108,7 +108,7 @@ TEST(ClosedForm, OneJointSynthesisWithoutCouplingHasUnboundedScale) {
   BoundInputs b = PaperBounds();
   b.theta_g_elements = 9;
   const Certificate c = Certify(SinglePoint(0.0, 1.0, 1.0), OneJoint(16, 8), b, o, testing::SolveWithCsdp, {}, {});
-  EXPECT_EQ(c.status, "condition_holds");
+  EXPECT_EQ(c.status, CertificateStatus::kConditionHolds);
   EXPECT_GT(c.margin, 0.0);
   EXPECT_DOUBLE_EQ(c.scale_margin, 50.0);
   EXPECT_TRUE(c.bounds.available);
@@ -219,7 +219,7 @@ TEST(ModelSet, BoundsTheModelViolatesAreFlagged) {
   o.Q = o.Q0 = 100 * Eigen::MatrixXd::Identity(4, 4);
   const LambdaSet set = BuildConfiguredSet(ModelConfig(), 2, arm.get(), 0.4, 1.5, 1, nullptr);
   const Certificate c = Certify(set, Gains::Paper(2), PaperBounds(), o, nullptr, {}, check.violations);
-  EXPECT_EQ(c.status, "not_certified");
+  EXPECT_EQ(c.status, CertificateStatus::kNotCertified);
   EXPECT_EQ(c.reasons.front(), check.violations.front());
 }
 
@@ -230,7 +230,7 @@ TEST(ModelSet, ReadsTheSectionStrictly) {
       "  recheck: {refine: 3, random_samples: 10, seed: 7}\n",
       "u.yaml");
   const UncertaintySetConfig c = ReadUncertaintySetConfig(ok.Root()["uncertainty_set"], 2);
-  EXPECT_EQ(c.mode, "vertex");
+  EXPECT_EQ(c.mode, UncertaintyMode::kVertex);
   EXPECT_EQ(c.coupling_samples, 5);
   EXPECT_EQ(c.refine, 3);
   EXPECT_NO_THROW(ok.RejectUnknownKeys());

@@ -30,11 +30,12 @@ TEST(CertifyCli, LyapunovRouteWritesCertificateAndReport) {
                               "--no-plots", "--out", (dir / "out").string()});
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
   const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
-  EXPECT_EQ(c.condition, "sf");
-  EXPECT_EQ(c.route, "lyapunov");
+  EXPECT_EQ(c.condition, design::Condition::kSf);
+  EXPECT_EQ(c.route, design::Route::kLyapunov);
   EXPECT_EQ(c.points, 729);
-  EXPECT_EQ(r.status == 0, c.status == "condition_holds");
-  EXPECT_NE(c.status, "certified");  // a scaled-set condition never certifies the real loop
+  EXPECT_EQ(r.status == 0, c.status == design::CertificateStatus::kConditionHolds);
+  // a scaled-set condition never certifies the real loop
+  EXPECT_EQ(Slurp(dir / "out" / "certificate.json").find("\"certified\""), std::string::npos);
   const std::string report = Slurp(dir / "out" / "report.md");
   EXPECT_EQ(report.rfind("# fzlmi certify (scaled-set condition sf): ", 0), 0u);
   EXPECT_NE(report.find("Scale margin s*"), std::string::npos);
@@ -155,7 +156,7 @@ TEST(CertifyCli, SynthesisCertifiesASmallSetWithCsdp) {
                               "--out", (dir / "out").string()});
   ASSERT_EQ(r.status, 1) << r.out << r.err;  // a scaled set: a diagnostic, exit 1
   const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
-  EXPECT_EQ(c.status, "scaled_diagnostic");
+  EXPECT_EQ(c.status, design::CertificateStatus::kScaledDiagnostic);
   EXPECT_GT(c.margin, 0.0);
   EXPECT_GE(c.scale_margin, 0.2);
   EXPECT_TRUE(c.verification.passed);
@@ -194,7 +195,7 @@ TEST(CertifyCli, EveryOutcomeOfTheBarrierSolverHasItsExitStatus) {
     const CliResult r = RunCli(args);
     ASSERT_EQ(r.status, c.status) << c.flags[1] << " " << c.flags[3] << ": " << r.err;
     const design::Certificate cert = design::CertificateFromJson(Slurp(out / "certificate.json"));
-    EXPECT_EQ(cert.status, c.verdict) << c.flags[1];
+    EXPECT_EQ(design::ToString(cert.status), c.verdict) << c.flags[1];
     EXPECT_NE(r.out.find("certify: " + c.verdict + " "), std::string::npos) << r.out;
     if (c.verdict == "scaled_diagnostic") {
       EXPECT_TRUE(cert.verification.passed);

@@ -43,14 +43,14 @@ TEST(CertifySetup, VertexIsTheDefaultForTheMultiAffineConditions) {
     CertifyOverrides f;
     f.condition = condition;
     const CertifySetup s = ReadCertifySetup(cfg.Root(), f);
-    EXPECT_EQ(s.mode, "vertex") << condition;
-    EXPECT_EQ(s.set.mode, "vertex") << condition;
+    EXPECT_EQ(s.mode, UncertaintyMode::kVertex) << condition;
+    EXPECT_EQ(s.set.mode, UncertaintyMode::kVertex) << condition;
     EXPECT_TRUE(Noted(s, "uncertainty_set.mode not given: vertex")) << condition;
   }
   CertifyOverrides f;
   f.condition = "ob57";
   const CertifySetup s = ReadCertifySetup(cfg.Root(), f);
-  EXPECT_EQ(s.mode, "grid");
+  EXPECT_EQ(s.mode, UncertaintyMode::kGrid);
   EXPECT_TRUE(Noted(s, "uncertainty_set.mode not given: grid"));
 }
 
@@ -60,15 +60,20 @@ TEST(CertifySetup, AWrittenOrFlaggedModeWins) {
   CertifyOverrides f;
   f.condition = "sf";
   CertifySetup s = ReadCertifySetup(paper.Root(), f);
-  EXPECT_EQ(s.mode, "grid");
+  EXPECT_EQ(s.mode, UncertaintyMode::kGrid);
   EXPECT_FALSE(Noted(s, "uncertainty_set.mode not given"));
   // --mode over the config's default.
   const io::Config cfg = io::Config::Parse(WithoutMode(), "no_mode.yaml");
   f.mode = "grid";
   s = ReadCertifySetup(cfg.Root(), f);
-  EXPECT_EQ(s.mode, "grid");
+  EXPECT_EQ(s.mode, UncertaintyMode::kGrid);
   f.mode = "simplex";
-  EXPECT_THROW(ReadCertifySetup(cfg.Root(), f), InputError);
+  try {
+    ReadCertifySetup(cfg.Root(), f);
+    ADD_FAILURE() << "--mode simplex was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--mode simplex: expected grid or vertex");
+  }
 }
 
 }  // namespace

@@ -59,14 +59,14 @@ TEST(GainSearch, NonHurwitzAndBadGainsArePenaltiesNotErrors) {
   Gains g = Gains::Paper(2);
   g.observer.row(0) << 1.0, 2.0;  // l1 < kd: A0 = A + B K - L C is not Hurwitz
   const GainEvaluation e = ev.Evaluate(g, "test");
-  EXPECT_EQ(e.status, "not_hurwitz");
+  EXPECT_EQ(e.status, EvaluationStatus::kNotHurwitz);
   EXPECT_LE(e.score, kPenaltyScore);
   EXPECT_GT(e.abscissa, 0.0);
   // A solver that fails is a penalty as well.
   const MarginSolver failing = [](const lmi::SdpProblem&) { return MarginSolution(); };
   const GainEvaluator bad(set, BoundInputs(), failing, Options(Condition::kObd, 4));
   const GainEvaluation f = bad.Evaluate(Gains::Paper(2), "test");
-  EXPECT_EQ(f.status, "solver_failed");
+  EXPECT_EQ(f.status, EvaluationStatus::kSolverFailed);
   EXPECT_LE(f.score, kPenaltyScore);
 }
 

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "fzlmi/core/error.hpp"
 
@@ -93,6 +95,25 @@ TEST(SpecFamily, SizesOfSpecTable) {
   EXPECT_EQ(ob.blocks.size(), 4u + 729u);
   EXPECT_EQ(ob.blocks[4].size, 8);
   EXPECT_EQ(ob.num_vars, 21);
+}
+
+// Verification skips the blocks that only fix the scale of (P, P0), found by label: exactly
+// I - P (and I - P0), of size 2n, before every point block.
+TEST(SpecFamily, UpperNormalisationBlocksAreFoundByLabel) {
+  const LambdaSet set = MakeSpecGrid(ParseGridSpec("S"));
+  for (Condition c : {Condition::kSf, Condition::kOb57, Condition::kObd}) {
+    const lmi::SdpProblem p = BuildSpecFamily(c, set, Gains::Paper(2), 0.3);
+    std::vector<std::string> upper;
+    for (const auto& b : p.blocks) {
+      if (!IsUpperNormalisationBlock(b)) continue;
+      upper.push_back(b.label);
+      EXPECT_EQ(b.size, 4) << b.label;
+    }
+    const std::vector<std::string> expected =
+        UsesObserver(c) ? std::vector<std::string>{kUpperNormalisationP, kUpperNormalisationP0}
+                        : std::vector<std::string>{kUpperNormalisationP};
+    EXPECT_EQ(upper, expected) << ConditionName(c);
+  }
 }
 
 TEST(SpecFamily, NominalBlockAndBadInput) {

@@ -96,7 +96,7 @@ TEST(UltimateBounds, PerJointBoxesShrinkTheParameterPartAndKeepTheTorqueDivisor)
   const Eigen::MatrixXd P = linalg::SolveStableLyapunov(m.Ac, 100 * Eigen::MatrixXd::Identity(4, 4)).X;
   LambdaSet set;
   set.n = 2;
-  set.mode = "grid";
+  set.mode = UncertaintyMode::kGrid;
   for (double h : {-1.0, 1.0})
     for (double d1 : {1.0, 2.0}) {
       UncertaintyPoint p;

@@ -11,6 +11,7 @@
 
 #include "fzlmi/certify/checks.hpp"
 #include "fzlmi/certify/run_sampling.hpp"
+#include "fzlmi/sim/simulator.hpp"
 
 namespace fzlmi::certify {
 
@@ -27,7 +28,7 @@ struct RunDiagnostics {
 
 struct RunSummary {
   RunScenario scenario;
-  std::string termination;  ///< the simulator's termination ("completed", "diverged", ...)
+  sim::Termination termination = sim::Termination::kCompleted;  ///< the simulator's
   double t_final = 0.0;
   double transient = 0.0;   ///< T of the run (s)
   std::array<CheckWorst, kCheckCount> worst{};

@@ -10,14 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/design/certificate_status.hpp"
+#include "fzlmi/design/condition.hpp"
+
 namespace fzlmi::certify {
 
 struct CertificateView {
-  std::string status;                ///< "certified" | "not_certified"
+  design::CertificateStatus status = design::CertificateStatus::kNotCertified;
   std::vector<std::string> reasons;  ///< why not
-  std::string condition;             ///< sf | ob57 | obd
+  design::Condition condition = design::Condition::kObd;
   std::string condition_form;
-  std::string route, mode, set;
+  std::string route, mode, set;  ///< as the certificate words them (for reports; "" when absent)
   double scale = 1.0;   ///< the factor on the set that is certified
   double margin = 0.0;
   Eigen::MatrixXd P, P0, K, L;
@@ -41,7 +44,7 @@ struct CertificateView {
   } bound_inputs;
   std::vector<std::string> assumptions;
 
-  bool observer() const { return condition != "sf"; }
+  bool observer() const { return design::UsesObserver(condition); }
 };
 
 /// Parses certificate.json text. InputError "NAME: key 'bounds.e': ..." on malformed input.

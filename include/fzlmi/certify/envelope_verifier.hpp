@@ -25,6 +25,7 @@
 #include "fzlmi/certify/envelope_sampling.hpp"
 #include "fzlmi/design/envelope_certificate.hpp"
 #include "fzlmi/sim/scenario.hpp"
+#include "fzlmi/sim/simulator.hpp"
 
 namespace fzlmi::certify {
 
@@ -45,7 +46,7 @@ struct EnvelopeVerifySettings {
 /// One run's result.
 struct EnvelopeRunSummary {
   EnvelopeRun run;
-  std::string termination;  ///< the simulator's ("completed", "diverged", ...)
+  sim::Termination termination = sim::Termination::kCompleted;  ///< the simulator's
   double t_final = 0.0;
   bool completed = true;
   bool violated = false;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "fzlmi/design/approximation_error.hpp"
+#include "fzlmi/design/certificate_status.hpp"
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
 #include "fzlmi/design/margins.hpp"
@@ -59,16 +60,15 @@ struct RecheckReport {
 };
 
 struct Certificate {
-  /// "condition_holds" (the condition holds over the stated set, scale 1), "scaled_diagnostic"
-  /// (it holds over the set scaled by a factor != 1: no real plant) or "not_certified". A
-  /// scaled-set condition rests on premises the config asserts (eps0, omega0, q0): it is never
-  /// "certified"; only the envelope conditions (envelope_certificate.hpp) certify the real loop.
-  std::string status;
-  std::vector<std::string> reasons;  ///< why not (or "" when certified)
-  std::string condition;       ///< sf | ob57 | obd
+  /// Decided by DecideCertificateStatus. A scaled-set condition rests on premises the config
+  /// asserts (eps0, omega0, q0): it is never "certified"; only the envelope conditions
+  /// (envelope_certificate.hpp) certify the real loop.
+  CertificateStatus status = CertificateStatus::kNotCertified;
+  std::vector<std::string> reasons;  ///< why not (empty when the condition holds)
+  Condition condition = Condition::kObd;
   std::string condition_form;  ///< which form ran (printed or derived), in words
-  std::string route;           ///< synthesis | lyapunov
-  std::string mode;            ///< grid | vertex
+  Route route = Route::kSynthesis;
+  UncertaintyMode mode = UncertaintyMode::kGrid;
   std::string set;             ///< the set's description
   int points = 0;
   double scale = 1.0;
@@ -101,9 +101,12 @@ struct Certificate {
   std::vector<double> point_coupling;                    ///< H_12 per point (for plots; n >= 2)
 };
 
-/// True for the statuses whose condition holds on its (possibly scaled) set:
-/// "condition_holds" and "scaled_diagnostic".
-bool ConditionHoldsOnItsSet(const std::string& status);
+/// The verdict rule, the one `fzlmi certify` and `fzlmi design` both apply (Certify calls it):
+/// appends to `c->reasons` every check that fails (t* not above the tolerance on the synthesis
+/// route, the verification, a re-check, s* below the asked factor) and sets `c->status`:
+/// kNotCertified with any reason, else kScaledDiagnostic when the factor is not 1, else
+/// kConditionHolds. Reasons already in `c` (e.g. the model's violations) count too.
+void DecideCertificateStatus(const CertifyOptions& options, Certificate* c);
 
 /// Certifies `set` for `gains`. `rechecks` are further sets (finer grid, random samples)
 /// the certificate is checked on; `extra_reasons` (e.g. violated assumptions) make the

@@ -35,7 +35,7 @@ struct CertifySetup {
   std::string solver_name;              ///< barrier | csdp
   /// The LMI core's options for the barrier solver (certify.max_iterations).
   lmi::BarrierSolverOptions barrier;
-  std::string mode;                     ///< grid | vertex
+  UncertaintyMode mode = UncertaintyMode::kGrid;  ///< of `set`
   LambdaSet set;                        ///< vertices already taken in vertex mode
   std::vector<LambdaSet> rechecks;
   std::vector<std::string> violations;  ///< make a certificate not certified

@@ -70,11 +70,19 @@ struct GainSearchOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// How an evaluation of the inner problem ended.
+enum class EvaluationStatus {
+  kOk,            ///< the inner problem was solved; `score` is its value
+  kNotHurwitz,    ///< Ac (or A0) is not Hurwitz: no Lyapunov function exists; a penalty score
+  kSolverFailed,  ///< the LMI core did not solve the inner problem; a penalty score
+};
+const char* ToString(EvaluationStatus s);  ///< "ok" | "not_hurwitz" | "solver_failed"
+
 /// One evaluation of the inner problem.
 struct GainEvaluation {
   Gains gains;
   std::string phase;         ///< "start", "global", "local", "refine"
-  std::string status;        ///< "ok", "not_hurwitz", "solver_failed"
+  EvaluationStatus status = EvaluationStatus::kOk;
   std::string message;       ///< why not ok
   double score = 0.0;        ///< the value maximised (penalties are <= kPenaltyScore)
   double scale_margin = 0.0; ///< s* (scale_margin objective)

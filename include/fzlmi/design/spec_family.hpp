@@ -27,6 +27,16 @@ struct MarginProblemOptions {
   bool nominal_block = false;
 };
 
+/// Labels of the normalisation blocks of the margin problem: P - tI >= 0 and I - P >= 0 (and
+/// the same for P0). The upper ones only fix the scale of (P, P0): a certificate claims
+/// nothing about them, so its verification finds and skips them by these labels.
+inline constexpr const char* kLowerNormalisationP = "P - tI";
+inline constexpr const char* kLowerNormalisationP0 = "P0 - tI";
+inline constexpr const char* kUpperNormalisationP = "I - P";
+inline constexpr const char* kUpperNormalisationP0 = "I - P0";
+/// True for the blocks labelled kUpperNormalisationP or kUpperNormalisationP0.
+bool IsUpperNormalisationBlock(const lmi::SdpBlock& block);
+
 /// The margin problem of `condition` over `set` for `gains`. Throws InputError when the
 /// set's n differs from the gains' n or the set is empty.
 lmi::SdpProblem BuildMarginProblem(Condition condition, const LambdaSet& set, const Gains& gains,

@@ -35,7 +35,7 @@
 namespace fzlmi::design {
 
 struct UncertaintySetConfig {
-  std::string mode;  ///< grid | vertex | "" (not written: vertex for sf and obd, grid for ob57)
+  std::optional<UncertaintyMode> mode;  ///< not written: vertex for sf and obd, grid for ob57
   std::string coupling_source = "model";
   Eigen::VectorXd q_min, q_max;
   int coupling_samples = 9;

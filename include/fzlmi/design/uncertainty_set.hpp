@@ -32,10 +32,19 @@ Eigen::MatrixXd ScaledLambda(const UncertaintyPoint& p, double s);
 /// Delta at a point, scaled: s (diag(g*) diag(d) - I).
 Eigen::MatrixXd ScaledDelta(const UncertaintyPoint& p, double s);
 
+/// How a set's points stand for the box they come from: a grid (the condition imposed at
+/// the points and re-checked on finer sets), the vertices of the bounding box (exact over
+/// the box for conditions multi-affine in its entries) or random samples (re-checks only).
+enum class UncertaintyMode { kGrid, kVertex, kRandom };
+const char* ToString(UncertaintyMode m);  ///< "grid" | "vertex" | "random"
+/// Parses "grid" or "vertex" (the modes a certificate can be made in); `what` names the
+/// key or flag for the InputError otherwise.
+UncertaintyMode ParseUncertaintyMode(const std::string& text, const std::string& what);
+
 /// A finite uncertainty set: the points a condition is imposed at.
 struct LambdaSet {
   int n = 0;                                   ///< joints
-  std::string mode;                            ///< "grid" or "vertex"
+  UncertaintyMode mode = UncertaintyMode::kGrid;
   std::string description;                     ///< e.g. "paper:9,3,3" or "vertex box, 7 entries"
   std::vector<std::string> coordinate_names;   ///< names of UncertaintyPoint::coords
   std::vector<UncertaintyPoint> points;

@@ -1,0 +1,27 @@
+#include "fzlmi/design/certificate_status.hpp"
+
+#include "fzlmi/core/error.hpp"
+
+namespace fzlmi::design {
+
+const char* ToString(CertificateStatus s) {
+  switch (s) {
+    case CertificateStatus::kConditionHolds: return "condition_holds";
+    case CertificateStatus::kScaledDiagnostic: return "scaled_diagnostic";
+    case CertificateStatus::kNotCertified: return "not_certified";
+  }
+  return "?";
+}
+
+CertificateStatus ParseCertificateStatus(const std::string& text, const std::string& what) {
+  for (CertificateStatus s :
+       {CertificateStatus::kConditionHolds, CertificateStatus::kScaledDiagnostic, CertificateStatus::kNotCertified})
+    if (text == ToString(s)) return s;
+  throw InputError(what + " must be condition_holds, scaled_diagnostic or not_certified");
+}
+
+bool ConditionHoldsOnItsSet(CertificateStatus s) {
+  return s == CertificateStatus::kConditionHolds || s == CertificateStatus::kScaledDiagnostic;
+}
+
+}  // namespace fzlmi::design
