@@ -10,6 +10,7 @@
 #include <new>
 
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
@@ -30,7 +31,7 @@ namespace {
 
 fzlmi::sim::Scenario PaperScenario(const char* uncertainty, bool tracking) {
   auto cfg = fzlmi::io::Config::Load(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
-  auto sc = fzlmi::sim::ReadScenario(cfg);
+  auto sc = fzlmi::io::ReadScenario(cfg);
   fzlmi::robot::ParseUncertainty(uncertainty, &sc.simulation.uncertainty);
   sc.simulation.reference.kind =
       tracking ? fzlmi::sim::Reference::Kind::kTracking : fzlmi::sim::Reference::Kind::kRegulation;

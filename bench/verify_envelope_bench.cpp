@@ -11,6 +11,7 @@
 
 #include "../tests/certify/support/shipped_envelope.hpp"
 #include "fzlmi/certify/envelope_verifier.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/batch_simulator.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ const certify::EnvelopeVerifier& Verifier() {
   static const certify::EnvelopeVerifier v = [] {
     certify::EnvelopeVerifySettings s;
     s.runs = 4;
-    return certify::EnvelopeVerifier(sim::ReadScenario(io::Config::Load(certify::testing::ShippedConfigPath())),
+    return certify::EnvelopeVerifier(io::ReadScenario(io::Config::Load(certify::testing::ShippedConfigPath())),
                                      certify::testing::Shipped().recomputed, s);
   }();
   return v;

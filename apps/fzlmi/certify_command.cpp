@@ -10,21 +10,21 @@
 #include "command.hpp"
 #include "fzlmi/control/controller_config.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/staged_output.hpp"
 #include "fzlmi/design/certificate_report.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
 #include "fzlmi/design/envelope_certificate.hpp"
+#include "fzlmi/design/envelope_certificate_json.hpp"
+#include "fzlmi/design/envelope_report.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/design/uncertainty_config.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
-#include "fzlmi/fuzzy/fuzzy_config.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/digest.hpp"
-#include "fzlmi/io/envelope_certificate_json.hpp"
-#include "fzlmi/io/envelope_report.hpp"
+#include "fzlmi/io/fuzzy_config.hpp"
 #include "fzlmi/io/plot.hpp"
-#include "fzlmi/io/staged_output.hpp"
-#include "fzlmi/robot/robot_config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 
 namespace fzlmi::app {
 namespace {
@@ -52,22 +52,22 @@ int RunEnvelopeCertify(const CertifyFlags& flags, const io::Config& config, cons
   const design::EnvelopeSetup setup = design::ReadEnvelopeSetup(root, ov);
   for (const char* s : {"simulation", "design", "verify", "uncertainty_set"}) root.Skip(s);
   config.RejectUnknownKeys();
-  io::StagedOutput out(flags.out);
+  StagedOutput out(flags.out);
   const auto t0 = std::chrono::steady_clock::now();
   design::EnvelopeCertificate cert = design::CertifyEnvelope(setup.envelope, setup.controller, setup.options);
   design::AddApproximationFits(setup, &cert);
   cert.config_sha256 = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
-  io::EnvelopeReportContext ctx;
+  design::EnvelopeReportContext ctx;
   ctx.command = flags.command;
   ctx.config = flags.config;
   ctx.notes = setup.notes;
   if (root.Has("uncertainty_set"))
     ctx.notes.push_back("uncertainty_set is not used by the envelope conditions: the coupling is enclosed over the envelope");
   ctx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.WriteText("certificate.json", io::EnvelopeCertificateToJson(cert));
-  out.WriteText("report.md", io::EnvelopeCertificateReport(cert, ctx));
+  out.WriteText("certificate.json", design::EnvelopeCertificateToJson(cert));
+  out.WriteText("report.md", design::EnvelopeCertificateReport(cert, ctx));
   out.Commit();
-  std::cout << "certify: " << io::EnvelopeBriefReport(cert) << "; " << (flags.out + "/certificate.json") << "\n";
+  std::cout << "certify: " << design::EnvelopeBriefReport(cert) << "; " << (flags.out + "/certificate.json") << "\n";
   for (const auto& r : cert.reasons) std::cout << "  reason: " << r << "\n";
   return cert.verdict == design::Verdict::kCertified ? kExitOk : kExitNegative;
 }
@@ -87,7 +87,7 @@ int RunCertify(const CertifyFlags& flags) {
   root.Skip("design");
   root.Skip("verify");
   config.RejectUnknownKeys();
-  io::StagedOutput out(flags.out);
+  StagedOutput out(flags.out);
   design::Certificate cert = design::CertifyAsConfigured(setup);
 
   design::ReportContext ctx;

@@ -10,11 +10,11 @@
 
 #include "command.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/design/envelope_certificate_json.hpp"
 #include "fzlmi/design/envelope_check.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/digest.hpp"
-#include "fzlmi/io/envelope_certificate_json.hpp"
 
 namespace fzlmi::app {
 namespace {
@@ -34,11 +34,11 @@ std::string ReadText(const std::string& path) {
 
 int RunCheck(const CheckFlags& f) {
   const std::string text = ReadText(f.certificate);
-  if (!io::IsEnvelopeCertificateJson(text))
+  if (!design::IsEnvelopeCertificateJson(text))
     throw InputError(f.certificate +
                      ": not an envelope certificate (key 'kind' is not fzlmi.envelope_certificate): only envelope "
                      "certificates (ob_envelope, sf_envelope) are claims about the real loop");
-  const design::EnvelopeCertificate claimed = io::EnvelopeCertificateFromJson(text, f.certificate);
+  const design::EnvelopeCertificate claimed = design::EnvelopeCertificateFromJson(text, f.certificate);
   const io::Config config = io::Config::Load(f.config);
   const io::ConfigNode root = config.Root();
   design::EnvelopeOverrides ov;

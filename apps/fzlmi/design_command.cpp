@@ -16,6 +16,7 @@
 
 #include "command.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/staged_output.hpp"
 #include "fzlmi/design/certificate_report.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
@@ -25,7 +26,6 @@
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/config_writer.hpp"
 #include "fzlmi/io/plot.hpp"
-#include "fzlmi/io/staged_output.hpp"
 
 namespace fzlmi::app {
 namespace {
@@ -170,7 +170,7 @@ int RunDesign(const DesignFlags& flags) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("design: " + why);
   const design::MarginSolver solver = design::MakeMarginSolver(setup.solver_name, setup.barrier);
-  io::StagedOutput out(flags.out);
+  StagedOutput out(flags.out);
 
   // The search.
   const design::GainSearchResult res = design::DesignGains(setup.gains, setup.set, setup.bounds, solver, o);

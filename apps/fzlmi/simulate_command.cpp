@@ -9,9 +9,10 @@
 
 #include "command.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/staged_output.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/plot.hpp"
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/run_report.hpp"
 #include "fzlmi/sim/scenario.hpp"
@@ -71,7 +72,7 @@ io::PlotPanel Panel(const std::string& title, const std::string& ylabel) {
   return p;
 }
 
-void WritePlots(const sim::TrajectoryRecorder<2>& rec, const std::string& what, io::StagedOutput* out) {
+void WritePlots(const sim::TrajectoryRecorder<2>& rec, const std::string& what, StagedOutput* out) {
   {  // Figs. 3a/4/5a/6: joint positions against the reference.
     io::PlotFigure f;
     f.title = "Joint positions: " + what;
@@ -121,7 +122,7 @@ void WritePlots(const sim::TrajectoryRecorder<2>& rec, const std::string& what, 
 
 int RunSimulate(const SimulateFlags& flags) {
   const io::Config config = io::Config::Load(flags.config);
-  sim::Scenario sc = sim::ReadScenario(config);
+  sim::Scenario sc = io::ReadScenario(config);
   auto& s = sc.simulation;
   if (!flags.reference.empty())
     s.reference.kind = flags.reference == "tracking" ? sim::Reference::Kind::kTracking : sim::Reference::Kind::kRegulation;
@@ -148,7 +149,7 @@ int RunSimulate(const SimulateFlags& flags) {
 
   // Input is valid: only now touch the output folder.
   const auto wall_start = std::chrono::steady_clock::now();
-  io::StagedOutput out(flags.out);
+  StagedOutput out(flags.out);
   sim::RunMetrics<2> metrics(2, s.options.t_end / 2, 1.0);
   sim::TrajectoryRecorder<2> recorder(2, s.options.output_dt);
   std::vector<sim::SampleObserver<2>*> observers{&metrics, &recorder};

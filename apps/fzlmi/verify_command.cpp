@@ -23,16 +23,17 @@
 #include "fzlmi/certify/verify_config.hpp"
 #include "fzlmi/certify/verify_report.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/staged_output.hpp"
 #include "fzlmi/certify/certificate_view.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
+#include "fzlmi/design/envelope_certificate_json.hpp"
 #include "fzlmi/design/envelope_check.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/digest.hpp"
-#include "fzlmi/io/envelope_certificate_json.hpp"
 #include "fzlmi/io/plot.hpp"
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/scenario.hpp"
 
 namespace fzlmi::app {
@@ -146,7 +147,7 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
   design::EnvelopeCertificate claimed;
   design::EnvelopeOverrides ov;
   if (certificate_given) {
-    claimed = io::EnvelopeCertificateFromJson(text, f.input);
+    claimed = design::EnvelopeCertificateFromJson(text, f.input);
     ov.condition = design::ConditionName(claimed.loop);  // the certificate says which loop it is about
   }
   const io::Config config = io::Config::Load(config_file);
@@ -155,11 +156,11 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
   certify::EnvelopeVerifySettings settings = certify::ReadEnvelopeVerifySettings(root);
   for (const char* s : {"simulation", "design", "uncertainty_set"}) root.Skip(s);
   config.RejectUnknownKeys();
-  const sim::Scenario scenario = sim::ReadScenario(io::Config::Load(config_file));
+  const sim::Scenario scenario = io::ReadScenario(io::Config::Load(config_file));
   ApplyCampaignFlags(f, &settings);
   if (!f.no_plots && !io::GnuplotAvailable())
     throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
-  io::StagedOutput out(f.out);  // checks the folder before anything long runs
+  StagedOutput out(f.out);  // checks the folder before anything long runs
 
   const std::string sha = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
   design::EnvelopeCertificate recomputed;
@@ -246,7 +247,7 @@ int RunVerify(const VerifyFlags& f) {
   {
     bool envelope = false;
     if (certificate_given) {
-      envelope = io::IsEnvelopeCertificateJson(text);
+      envelope = design::IsEnvelopeCertificateJson(text);
     } else {
       const io::Config probe = io::Config::Load(config_file);
       design::EnvelopeLoop loop;
@@ -257,7 +258,7 @@ int RunVerify(const VerifyFlags& f) {
 
   // A scaled-set certificate: the config first (strictly), so that a bad key is named whatever else is wrong.
   const io::Config scenario_cfg = io::Config::Load(config_file);
-  const sim::Scenario scenario = sim::ReadScenario(scenario_cfg);
+  const sim::Scenario scenario = io::ReadScenario(scenario_cfg);
   const io::Config verify_cfg = io::Config::Load(config_file);
   certify::VerifySettings settings = certify::ReadVerifySettings(verify_cfg, scenario);
   {
@@ -279,7 +280,7 @@ int RunVerify(const VerifyFlags& f) {
   }
   if (!f.no_plots && !io::GnuplotAvailable())
     throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
-  io::StagedOutput out(f.out);  // checks the folder before anything long runs
+  StagedOutput out(f.out);  // checks the folder before anything long runs
 
   certify::CertificateView cert;
   bool certified_here = false;

@@ -375,7 +375,7 @@ io::PlotSeries Histogram(const std::vector<double>& values, int bins, int color)
 }  // namespace
 
 void WriteEnvelopeVerifyOutputs(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r,
-                                const EnvelopeReportInputs& in, io::StagedOutput* out) {
+                                const EnvelopeReportInputs& in, StagedOutput* out) {
   const EnvelopeClaims& c = v.claims();
   const int shown = ReportedEnvelopeRun(r);
   EnvelopeRunTrace trace;

@@ -338,7 +338,7 @@ io::PlotSeries Histogram(const std::string& label, const std::vector<double>& va
 
 }  // namespace
 
-void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, io::StagedOutput* out) {
+void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, StagedOutput* out) {
   const CertifiedClaims& c = v.claims();
   const int shown = ReportedRun(r);
   const int rate_run = r.worst[static_cast<size_t>(CheckKind::kLyapunovRate)].checked()

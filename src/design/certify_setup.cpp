@@ -10,8 +10,9 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/uncertainty_config.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
-#include "fzlmi/fuzzy/fuzzy_config.hpp"
-#include "fzlmi/robot/robot_config.hpp"
+#include "fzlmi/io/controller_config.hpp"
+#include "fzlmi/io/fuzzy_config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 
 namespace fzlmi::design {
 
@@ -31,11 +32,11 @@ std::string Join(const Eigen::VectorXd& v) {
 CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides& flags) {
   CertifySetup s;
   // The model and the controller with their owners' readers.
-  s.model = robot::ReadManipulator(root["robot"]);
+  s.model = io::ReadManipulator(root["robot"]);
   const int n = s.model->dof();
   s.n = n;
-  const fuzzy::FuzzyRuleBases bases(fuzzy::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
-  const control::ControllerConfig ctrl = control::ReadControllerConfig(root["controller"], n);
+  const fuzzy::FuzzyRuleBases bases(io::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
+  const control::ControllerConfig ctrl = io::ReadControllerConfig(root["controller"], n);
   // The certify section: config values first (so that every key is read and checked),
   // then the flags override.
   const io::ConfigNode cs = root["certify"];

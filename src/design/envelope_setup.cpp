@@ -7,8 +7,9 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/envelope_config.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
-#include "fzlmi/fuzzy/fuzzy_config.hpp"
-#include "fzlmi/robot/robot_config.hpp"
+#include "fzlmi/io/controller_config.hpp"
+#include "fzlmi/io/fuzzy_config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 
 namespace fzlmi::design {
 
@@ -31,11 +32,11 @@ std::string ResolveCondition(const io::ConfigNode& root, const std::string& flag
 
 EnvelopeSetup ReadEnvelopeSetup(const io::ConfigNode& root, const EnvelopeOverrides& flags) {
   EnvelopeSetup s;
-  const robot::TwoLinkArmOptions arm = robot::ReadTwoLinkArmOptions(root["robot"]);
+  const robot::TwoLinkArmOptions arm = io::ReadTwoLinkArmOptions(root["robot"]);
   const int n = 2;
-  s.bases = fuzzy::FuzzyRuleBases(fuzzy::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
+  s.bases = fuzzy::FuzzyRuleBases(io::ReadFuzzyRuleBases(root.Find("fuzzy"), n));
   const fuzzy::FuzzyRuleBases& bases = s.bases;
-  const control::ControllerConfig ctrl = control::ReadControllerConfig(root["controller"], n);
+  const control::ControllerConfig ctrl = io::ReadControllerConfig(root["controller"], n);
   if (!root.Has("envelope"))
     root["envelope"];  // throws "missing required key": the envelope conditions need it
   s.envelope = ReadOperatingEnvelope(root["envelope"], arm);

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "fzlmi/core/error.hpp"
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/core/staged_output.hpp"
 
 namespace fzlmi::lmi {
 namespace {
@@ -577,7 +577,7 @@ std::string FormatSdpa(const SdpProblem& p, const std::string& title) {
 }
 
 void WriteSdpaFile(const SdpProblem& problem, const std::filesystem::path& path, const std::string& title) {
-  io::WriteFileAtomically(path, FormatSdpa(problem, title));
+  WriteFileAtomically(path, FormatSdpa(problem, title));
 }
 
 void AccumulateCoefficient(const SdpBlock& block, const BlockCoefficient& coef, double scale, Eigen::MatrixXd* out) {

@@ -12,6 +12,7 @@
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/simulator.hpp"
 #include "support/shipped_envelope.hpp"
@@ -23,7 +24,7 @@ namespace {
 // `fzlmi verify` sees it: recomputed from the config by CheckEnvelopeCertificate.
 const design::EnvelopeCertificate& Shipped() { return testing::Shipped().recomputed; }
 
-sim::Scenario Scenario() { return sim::ReadScenario(io::Config::Load(testing::ShippedConfigPath())); }
+sim::Scenario Scenario() { return io::ReadScenario(io::Config::Load(testing::ShippedConfigPath())); }
 
 EnvelopeVerifySettings Settings(int runs, double t_end, int jobs) {
   EnvelopeVerifySettings s;

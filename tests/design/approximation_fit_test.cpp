@@ -13,21 +13,21 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
-#include "fzlmi/fuzzy/fuzzy_config.hpp"
 #include "fzlmi/io/config.hpp"
-#include "fzlmi/robot/robot_config.hpp"
+#include "fzlmi/io/fuzzy_config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 
 namespace fzlmi::design {
 namespace {
 
 std::unique_ptr<robot::Manipulator> PaperArm() {
   const io::Config c = io::Config::Parse("robot: {model: two_link, masses: [1, 1], lengths: [1, 1]}\n", "arm.yaml");
-  return robot::ReadManipulator(c.Root()["robot"]);
+  return io::ReadManipulator(c.Root()["robot"]);
 }
 
 fuzzy::FuzzyRuleBases Bases(const std::string& fuzzy_yaml) {
   const io::Config c = io::Config::Parse(fuzzy_yaml, "fuzzy.yaml");
-  return fuzzy::FuzzyRuleBases(fuzzy::ReadFuzzyRuleBases(c.Root().Find("fuzzy"), 2));
+  return fuzzy::FuzzyRuleBases(io::ReadFuzzyRuleBases(c.Root().Find("fuzzy"), 2));
 }
 
 // One set per position: the normalised basis is the constant 1, so the fit is the

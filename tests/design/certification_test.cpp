@@ -8,8 +8,8 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/uncertainty_config.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 #include "fzlmi/linalg/lyapunov.hpp"
-#include "fzlmi/robot/robot_config.hpp"
 
 namespace fzlmi::design {
 namespace {
@@ -173,7 +173,7 @@ TEST(VertexMode, TooManyVerticesIsBadInput) {
 
 std::unique_ptr<robot::Manipulator> PaperArm() {
   const io::Config c = io::Config::Parse("robot: {model: two_link, masses: [1, 1], lengths: [1, 1]}\n", "arm.yaml");
-  return robot::ReadManipulator(c.Root()["robot"]);
+  return io::ReadManipulator(c.Root()["robot"]);
 }
 
 UncertaintySetConfig ModelConfig() {

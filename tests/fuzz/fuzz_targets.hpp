@@ -7,6 +7,7 @@
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/lmi/sdpa_io.hpp"
 #include "fzlmi/sim/scenario.hpp"
 
@@ -70,7 +71,7 @@ inline void FuzzSdpaText(const std::string& text) {
 inline void FuzzScenarioText(const std::string& text) {
   try {
     const io::Config config = io::Config::Parse(text, "fuzz.yaml");
-    sim::Scenario scenario = sim::ReadScenario(config);
+    sim::Scenario scenario = io::ReadScenario(config);
     scenario.simulation.options.t_end = std::min(scenario.simulation.options.t_end, 50 * scenario.simulation.options.dt);
     scenario.simulation.options.max_steps = 200;
     sim::BuiltScenario built = sim::BuildScenario(scenario);

@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
@@ -69,7 +70,7 @@ namespace {
 
 long long AllocationsOfARun(double t_end, IntegratorKind integrator, bool with_metrics) {
   auto cfg = io::Config::Load(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
-  auto sc = ReadScenario(cfg);
+  auto sc = io::ReadScenario(cfg);
   sc.simulation.reference.kind = Reference::Kind::kTracking;
   sc.simulation.uncertainty = robot::UncertaintySelection::kBoth;
   sc.simulation.options.t_end = t_end;

@@ -13,6 +13,7 @@
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "sim/batch_simulator_internal.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 
 Scenario Paper() {
   auto cfg = io::Config::Load(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
-  return ReadScenario(cfg);
+  return io::ReadScenario(cfg);
 }
 
 /// Everything a run's observers see, folded into sums and a hash of the bits.

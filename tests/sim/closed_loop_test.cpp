@@ -8,6 +8,7 @@
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 Scenario Paper() {
   auto cfg = io::Config::Load(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
-  return ReadScenario(cfg);
+  return io::ReadScenario(cfg);
 }
 
 /// Checks, at every sample, what the hook promises: bounds of the projection, g_hat in
@@ -412,8 +413,8 @@ TEST(ClosedLoop, AListOfEqualBoundsGivesTheNumbersOfTheScalarConfig) {
   const std::string listed =
       replace(replace(replace(text, "  g_m: 0.5\n", "  g_m: [0.5, 0.5]\n"), "  g_M: 2.5\n", "  g_M: [2.5, 2.5]\n"),
               "    theta_g: 1.0 ", "    theta_g: [1.0, 1.0] ");
-  Scenario a = ReadScenario(io::Config::Parse(text, "scalar.yaml"));
-  Scenario b = ReadScenario(io::Config::Parse(listed, "listed.yaml"));
+  Scenario a = io::ReadScenario(io::Config::Parse(text, "scalar.yaml"));
+  Scenario b = io::ReadScenario(io::Config::Parse(listed, "listed.yaml"));
   EXPECT_EQ(b.simulation.initial.theta_g_joint.size(), 2);
   for (Scenario* sc : {&a, &b}) {
     sc->simulation.reference.kind = Reference::Kind::kTracking;
@@ -440,7 +441,7 @@ TEST(ClosedLoop, AZeroWidthBoxFixesThatJointsEstimate) {
   t.replace(t.find("    theta_g: 1.0 "), 17, "    theta_g: [1.0, 1.5] ");
   for (auto form : {control::ProjectionForm::kStandard, control::ProjectionForm::kPrinted}) {
     for (bool specialised : {true, false}) {
-      Scenario sc = ReadScenario(io::Config::Parse(t, "fixed.yaml"));
+      Scenario sc = io::ReadScenario(io::Config::Parse(t, "fixed.yaml"));
       ASSERT_EQ(sc.controller.GLower(1), 1.5);
       ASSERT_EQ(sc.controller.GUpper(1), 1.5);
       sc.controller.projection = form;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/scenario.hpp"
 
 namespace fzlmi::sim {
@@ -15,7 +16,7 @@ namespace {
 
 Scenario Paper() {
   auto cfg = io::Config::Load(std::string(FZLMI_SOURCE_DIR) + "/data/two_link_paper.yaml");
-  return ReadScenario(cfg);
+  return io::ReadScenario(cfg);
 }
 
 TEST(SimulatorLimits, TolerancesHaveAFloor) {

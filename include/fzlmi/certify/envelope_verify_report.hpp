@@ -13,7 +13,7 @@
 #include <string>
 
 #include "fzlmi/certify/envelope_verifier.hpp"
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/core/staged_output.hpp"
 
 namespace fzlmi::certify {
 
@@ -39,7 +39,7 @@ std::string EnvelopeReplayConfigYaml(const EnvelopeVerifier& v, int index, const
 
 /// Writes every output into `out` (staged; the caller commits); replays the reported run.
 void WriteEnvelopeVerifyOutputs(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r,
-                                const EnvelopeReportInputs& in, io::StagedOutput* out);
+                                const EnvelopeReportInputs& in, StagedOutput* out);
 
 /// The one-paragraph summary `fzlmi verify` prints (also the report's verdict line).
 std::string EnvelopeVerifySummary(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r);

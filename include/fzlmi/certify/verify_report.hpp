@@ -15,7 +15,7 @@
 
 #include "fzlmi/certify/campaign_result.hpp"
 #include "fzlmi/certify/verifier.hpp"
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/core/staged_output.hpp"
 
 namespace fzlmi::certify {
 
@@ -39,6 +39,6 @@ std::string ReplayConfigYaml(const Verifier& v, int index, const std::string& co
 
 /// Writes every output into `out` (staged; the caller commits). Replays the reported run
 /// and the run with the worst dV/dt ratio to get their time series.
-void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, io::StagedOutput* out);
+void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, StagedOutput* out);
 
 }  // namespace fzlmi::certify

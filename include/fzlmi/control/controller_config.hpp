@@ -1,16 +1,15 @@
 #pragma once
 /// @file
 /// The design values of the controller (9)/(37), the observer (33)-(34) and the adaptive
-/// laws (11), (12), (14), read from the `controller` section (docs/config.md), and the
-/// matrices of the paper built from them: A, B, C of (2)/(34), Ac = A - B K of (9),
-/// A0 = A + B K - L C of (39) as printed, A - L C of the observer error, and P of (13),
-/// P0 of (44) by the Lyapunov solver.
+/// laws (11), (12), (14), and the matrices of the paper built from them: A, B, C of
+/// (2)/(34), Ac = A - B K of (9), A0 = A + B K - L C of (39) as printed, A - L C of the
+/// observer error, and P of (13), P0 of (44) by the Lyapunov solver. The `controller`
+/// section (docs/config.md) is read by io::ReadControllerConfig (fzlmi/io/controller_config.hpp).
 
 #include <Eigen/Core>
 #include <string>
 
 #include "fzlmi/control/projection.hpp"
-#include "fzlmi/io/config.hpp"
 #include "fzlmi/linalg/lyapunov.hpp"
 
 namespace fzlmi::control {
@@ -31,7 +30,7 @@ struct ControllerConfig {
   /// Per-joint bounds (paper-notes 8): under the element-wise reading every element of
   /// theta_g,i lies in [g_m_joint(i), g_M_joint(i)], so g-hat_i = theta_g,i^T psi_i does too.
   /// Size n, or both empty: every joint has [g_m, g_M] (a config built by hand with the
-  /// scalars only; GLower/GUpper apply that rule). ReadControllerConfig always fills them
+  /// scalars only; GLower/GUpper apply that rule). io::ReadControllerConfig always fills them
   /// (a number in the config fills every joint). When filled, g_m and g_M must be their
   /// minimum and maximum (IsValid): change both together, with SetGBounds.
   /// g_m_joint(i) == g_M_joint(i) is allowed (element-wise reading): a fixed estimate
@@ -82,13 +81,9 @@ struct ControllerMatrices {
 /// stabilise), when A - L C is not Hurwitz and `need_observer`, or when the config is invalid.
 ControllerMatrices BuildControllerMatrices(const ControllerConfig& config, bool need_observer);
 
-/// Reads the `controller` section for n joints. K, L, Q, Q0, gamma1, gamma2, f_M, g_m, g_M
-/// are required; `projection` (standard | printed) and `theta_g_bound`
-/// (elementwise | frobenius) default to standard and elementwise. Q and Q0 may be a number
-/// (times the identity) or a 2n x 2n matrix. g_m and g_M may each be a number (every joint)
-/// or a list of n numbers (per joint; refused with theta_g_bound: frobenius); every joint
-/// needs 0 < g_m,i <= g_M,i (equal: a fixed estimate; frobenius needs g_m < g_M).
-ControllerConfig ReadControllerConfig(const io::ConfigNode& controller, int n);
+/// |M - M^T| <= 1e-12 max(1, |M|) and a positive smallest eigenvalue: IsValid's test of Q
+/// and Q0, which the config reader applies too (to report at the key), so the two agree.
+bool IsSymmetricPositiveDefinite(const Eigen::MatrixXd& M);
 
 /// A = blkdiag([[0,1],[0,0]]), B = blkdiag([0;1]), C = blkdiag([1 0]) for n joints.
 void PlantMatrices(int n, Eigen::MatrixXd* A, Eigen::MatrixXd* B, Eigen::MatrixXd* C);

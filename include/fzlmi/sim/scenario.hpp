@@ -1,9 +1,8 @@
 #pragma once
 /// @file
-/// A complete simulation scenario read from one config file (docs/config.md): the
-/// `robot`, `fuzzy`, `controller` and `simulation` sections. The sections other subcommands
-/// own (`uncertainty_set`, `certify`, `design`, `verify`) are skipped, and any other unknown
-/// key is an error.
+/// A complete simulation scenario: what the `robot`, `fuzzy`, `controller` and `simulation`
+/// sections of one config file (docs/config.md) describe, and the closed loop built from it.
+/// io::ReadScenario (fzlmi/io/scenario_config.hpp) reads it from a config.
 
 #include <Eigen/Core>
 #include <memory>
@@ -12,7 +11,6 @@
 
 #include "fzlmi/control/controller_config.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
-#include "fzlmi/io/config.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
 #include "fzlmi/sim/closed_loop.hpp"
 #include "fzlmi/sim/reference.hpp"
@@ -52,19 +50,12 @@ struct SimulationConfig {
   InitialState initial;
 };
 
-/// Reads the `simulation` section for n joints (it may be absent: all defaults for n = 2).
-SimulationConfig ReadSimulationConfig(const std::optional<io::ConfigNode>& simulation, int n);
-
 struct Scenario {
   robot::TwoLinkArmOptions robot;
   fuzzy::FuzzyRuleBases::Options fuzzy;
   control::ControllerConfig controller;
   SimulationConfig simulation;
 };
-
-/// Reads robot, fuzzy, controller and simulation; skips the other subcommands' sections;
-/// rejects unknown keys. InputError (FILE:LINE:COL: key '...': problem) on bad input.
-Scenario ReadScenario(const io::Config& config);
 
 /// The closed loop of a scenario (the two-link arm, fixed-size types) and its initial state.
 struct BuiltScenario {

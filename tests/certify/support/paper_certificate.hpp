@@ -8,6 +8,7 @@
 
 #include "fzlmi/certify/certificate_view.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/scenario.hpp"
 
 namespace fzlmi::certify::testing {
@@ -17,7 +18,7 @@ inline std::string FixturePath(const std::string& name) {
   return std::string(FZLMI_SOURCE_DIR) + "/tests/certify/data/" + name;
 }
 
-inline sim::Scenario PaperScenario() { return sim::ReadScenario(io::Config::Load(PaperConfigPath())); }
+inline sim::Scenario PaperScenario() { return io::ReadScenario(io::Config::Load(PaperConfigPath())); }
 
 inline std::string FixtureText(const std::string& name) {
   std::ifstream in(FixturePath(name), std::ios::binary);

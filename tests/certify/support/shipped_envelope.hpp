@@ -13,11 +13,11 @@
 #include <sstream>
 #include <string>
 
+#include "fzlmi/design/envelope_certificate_json.hpp"
 #include "fzlmi/design/envelope_check.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/digest.hpp"
-#include "fzlmi/io/envelope_certificate_json.hpp"
 
 namespace fzlmi::certify::testing {
 
@@ -38,7 +38,7 @@ inline ShippedCertificate LoadShippedCertificate() {
   out.file = fs::temp_directory_path() / ("fzlmi_test_shipped_envelope_" + sha.substr(0, 16) + ".json");
   auto holds = [&](const std::string& text) {
     try {
-      const design::EnvelopeCertificate claimed = io::EnvelopeCertificateFromJson(text, out.file.string());
+      const design::EnvelopeCertificate claimed = design::EnvelopeCertificateFromJson(text, out.file.string());
       if (!claimed.fits) return false;  // the campaign checks the fits' premises too
       design::EnvelopeCheckResult r = design::CheckEnvelopeCertificate(claimed, setup, sha);
       if (!r.Holds()) return false;
@@ -57,7 +57,7 @@ inline ShippedCertificate LoadShippedCertificate() {
   design::EnvelopeCertificate cert = design::CertifyEnvelope(setup.envelope, setup.controller, setup.options);
   design::AddApproximationFits(setup, &cert);
   cert.config_sha256 = sha;
-  const std::string text = io::EnvelopeCertificateToJson(cert);
+  const std::string text = design::EnvelopeCertificateToJson(cert);
   const fs::path tmp = out.file.string() + ".tmp" + std::to_string(::getpid());
   std::ofstream(tmp, std::ios::binary) << text;
   fs::rename(tmp, out.file);  // atomic: parallel tests read a whole file or none

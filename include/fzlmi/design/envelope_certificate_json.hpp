@@ -3,13 +3,14 @@
 /// certificate.json of an envelope certificate (docs/config.md, "certificate.json"): the
 /// document `fzlmi certify` writes and `fzlmi verify` and `fzlmi check` read. Reading is
 /// strict (every key named on error) and trusts nothing: `check` recomputes every claim
-/// from the config (design/envelope_check.hpp).
+/// from the config (design/envelope_check.hpp). In design, beside the type it serialises (the
+/// library owns its reports), so io stays below design (docs/architecture.md).
 
 #include <string>
 
 #include "fzlmi/design/envelope_certificate.hpp"
 
-namespace fzlmi::io {
+namespace fzlmi::design {
 
 /// The `kind` of an envelope certificate document.
 inline constexpr const char* kEnvelopeCertificateKind = "fzlmi.envelope_certificate";
@@ -20,4 +21,4 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
 /// True when `text` is a JSON object whose `kind` is kEnvelopeCertificateKind.
 bool IsEnvelopeCertificateJson(const std::string& text);
 
-}  // namespace fzlmi::io
+}  // namespace fzlmi::design

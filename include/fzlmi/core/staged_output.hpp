@@ -2,13 +2,14 @@
 /// @file
 /// All-or-nothing output: files are written under temporary names in the output
 /// folder and renamed into place only by Commit(), so a failed run leaves no
-/// partial file behind.
+/// partial file behind. In core (it knows no config and no format), so that every layer that
+/// writes files can use it: lmi's SDPA writer as well as the subcommands' output folders.
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-namespace fzlmi::io {
+namespace fzlmi {
 
 class StagedOutput {
  public:
@@ -41,4 +42,4 @@ class StagedOutput {
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
-}  // namespace fzlmi::io
+}  // namespace fzlmi

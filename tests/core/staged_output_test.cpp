@@ -1,4 +1,4 @@
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/core/staged_output.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "fzlmi/core/error.hpp"
 
-namespace fzlmi::io {
+namespace fzlmi {
 namespace {
 namespace fs = std::filesystem;
 
@@ -67,9 +67,9 @@ TEST(StagedOutput, FolderThatIsAFileIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace fzlmi::io
+}  // namespace fzlmi
 
-namespace fzlmi::io {
+namespace fzlmi {
 namespace {
 
 std::string Slurp(const std::filesystem::path& p) {
@@ -123,4 +123,4 @@ TEST(StagedOutput, ReplacesAnExistingSetWholeAndKeepsNoBackup) {
 }
 
 }  // namespace
-}  // namespace fzlmi::io
+}  // namespace fzlmi

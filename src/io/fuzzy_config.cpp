@@ -1,8 +1,8 @@
-#include "fzlmi/fuzzy/fuzzy_config.hpp"
+#include "fzlmi/io/fuzzy_config.hpp"
 
 #include "fzlmi/core/error.hpp"
 
-namespace fzlmi::fuzzy {
+namespace fzlmi::io {
 
 std::string VariableName(int v, int n) {
   std::string s(v < n ? "q" : "qd");  // (operator+ on a literal trips a false -Wrestrict in GCC 12)
@@ -12,10 +12,10 @@ std::string VariableName(int v, int n) {
 
 namespace {
 
-GaussianPartition ReadPartition(const io::ConfigNode& node) {
+fuzzy::GaussianPartition ReadPartition(const ConfigNode& node) {
   if (!node.IsMap()) node.Fail("expected a map with centers and widths");
-  const io::ConfigNode cn = node["centers"];
-  const io::ConfigNode wn = node["widths"];
+  const ConfigNode cn = node["centers"];
+  const ConfigNode wn = node["widths"];
   const Eigen::VectorXd c = cn.AsVector();
   if (c.size() == 0) cn.Fail("needs at least one centre");
   Eigen::VectorXd w = wn.AsVector();
@@ -24,10 +24,10 @@ GaussianPartition ReadPartition(const io::ConfigNode& node) {
   if (!(w.array() > 0.0).all()) wn.Fail("widths must be > 0");
   for (Eigen::Index k = 1; k < c.size(); ++k)
     if (!(c(k) > c(k - 1))) cn.Fail("centres must be strictly increasing");
-  return GaussianPartition(c, w, node.path());
+  return fuzzy::GaussianPartition(c, w, node.path());
 }
 
-std::vector<std::vector<int>> ReadInputs(const io::ConfigNode& node, int n, bool positions_only) {
+std::vector<std::vector<int>> ReadInputs(const ConfigNode& node, int n, bool positions_only) {
   if (!node.IsList()) node.Fail("expected a list of " + std::to_string(n) + " lists of variable names");
   const auto systems = node.Elements();
   if (static_cast<int>(systems.size()) != n) node.Fail("expected one list per joint (" + std::to_string(n) + ")");
@@ -54,20 +54,20 @@ std::vector<std::vector<int>> ReadInputs(const io::ConfigNode& node, int n, bool
 
 }  // namespace
 
-FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<io::ConfigNode>& fuzzy, int n) {
-  FuzzyRuleBases::Options o = DefaultRuleBases(n);
+fuzzy::FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<ConfigNode>& fuzzy, int n) {
+  fuzzy::FuzzyRuleBases::Options o = fuzzy::DefaultRuleBases(n);
   if (!fuzzy) return o;
-  const io::ConfigNode& f = *fuzzy;
+  const ConfigNode& f = *fuzzy;
   if (!f.IsMap()) f.Fail("expected a map");
   o.normalized = f.Bool("normalized", true);
   if (auto sets = f.Find("sets")) {
     if (!sets->IsMap()) sets->Fail("expected a map of variable (or position/velocity) -> {centers, widths}");
     if (auto p = sets->Find("position")) {
-      const GaussianPartition g = ReadPartition(*p);
+      const fuzzy::GaussianPartition g = ReadPartition(*p);
       for (int i = 0; i < n; ++i) o.partitions[i] = g;
     }
     if (auto p = sets->Find("velocity")) {
-      const GaussianPartition g = ReadPartition(*p);
+      const fuzzy::GaussianPartition g = ReadPartition(*p);
       for (int i = 0; i < n; ++i) o.partitions[n + i] = g;
     }
     for (int v = 0; v < 2 * n; ++v)
@@ -80,4 +80,4 @@ FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<io::ConfigNode>& 
   return o;
 }
 
-}  // namespace fzlmi::fuzzy
+}  // namespace fzlmi::io

@@ -1,6 +1,6 @@
 // A scenario read from one config: simulation.initial.theta_g as a number or per joint,
 // checked against each joint's box [g_m,i, g_M,i] (paper-notes 8) at the key that sets it.
-#include "fzlmi/sim/scenario.hpp"
+#include "fzlmi/io/scenario_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ std::string Paper(const std::vector<std::pair<std::string, std::string>>& edits 
   return text;
 }
 
-Scenario Read(const std::string& text) { return ReadScenario(io::Config::Parse(text, "sc.yaml")); }
+Scenario Read(const std::string& text) { return io::ReadScenario(io::Config::Parse(text, "sc.yaml")); }
 
 std::string ErrorOf(const std::string& text) {
   try {

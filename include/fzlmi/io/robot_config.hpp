@@ -10,7 +10,8 @@
 ///     tau_c: {viscous: [1, 1.2], amplitude: [10, 5], frequency: [3, 2]}   # defaults of section 5
 ///     tau_d: {coulomb: [2, 1], sign_smoothing: 0}                          # defaults of section 5
 /// Which terms act (none, tau_d, tau_c, both) is chosen by the simulation
-/// (`simulation.uncertainty`), not here.
+/// (`simulation.uncertainty`), not here. The reader is io's (robot knows no config:
+/// docs/architecture.md), the options it fills are robot's.
 
 #include <memory>
 
@@ -18,16 +19,16 @@
 #include "fzlmi/robot/manipulator.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
 
-namespace fzlmi::robot {
+namespace fzlmi::io {
 
 /// The options of the two-link arm from the `robot` node. InputError naming the key on
 /// any bad value (unknown model, non-positive mass or length, NaN, ...).
-TwoLinkArmOptions ReadTwoLinkArmOptions(const io::ConfigNode& robot);
+robot::TwoLinkArmOptions ReadTwoLinkArmOptions(const ConfigNode& robot);
 
 /// The fixed-size model (what the simulator runs).
-std::shared_ptr<TwoLinkArm> ReadTwoLinkArm(const io::ConfigNode& robot);
+std::shared_ptr<robot::TwoLinkArm> ReadTwoLinkArm(const ConfigNode& robot);
 
 /// The same model behind the run-time-sized interface, for code written for any n.
-std::unique_ptr<Manipulator> ReadManipulator(const io::ConfigNode& robot);
+std::unique_ptr<robot::Manipulator> ReadManipulator(const ConfigNode& robot);
 
-}  // namespace fzlmi::robot
+}  // namespace fzlmi::io

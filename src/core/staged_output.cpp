@@ -1,4 +1,4 @@
-#include "fzlmi/io/staged_output.hpp"
+#include "fzlmi/core/staged_output.hpp"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 
 #include "fzlmi/core/error.hpp"
 
-namespace fzlmi::io {
+namespace fzlmi {
 namespace fs = std::filesystem;
 
 namespace {
@@ -136,4 +136,4 @@ void WriteFileAtomically(const fs::path& path, const std::string& text) {
   }
 }
 
-}  // namespace fzlmi::io
+}  // namespace fzlmi

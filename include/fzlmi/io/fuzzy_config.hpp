@@ -10,18 +10,19 @@
 ///       q2: {centers: [...], widths: [...]}                  # optional override of one variable
 ///     f_inputs: [[q1, q2, qd2], [q1, q2, qd1]]               # (60), (61)
 ///     g_inputs: [[q1, q2], [q1, q2]]                         # (58), (59)
+/// The reader is io's (fuzzy knows no config: docs/architecture.md), the options are fuzzy's.
 
 #include <optional>
 
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/io/config.hpp"
 
-namespace fzlmi::fuzzy {
+namespace fzlmi::io {
 
 /// `fuzzy` may be absent (all defaults). InputError naming the key on any bad value.
-FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<io::ConfigNode>& fuzzy, int n);
+fuzzy::FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<ConfigNode>& fuzzy, int n);
 
-/// "q1".."qn" for v < n, "qd1".."qdn" for v >= n.
+/// "q1".."qn" for v < n, "qd1".."qdn" for v >= n: the names `f_inputs` and `g_inputs` list.
 std::string VariableName(int v, int n);
 
-}  // namespace fzlmi::fuzzy
+}  // namespace fzlmi::io

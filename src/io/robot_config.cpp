@@ -1,16 +1,16 @@
-#include "fzlmi/robot/robot_config.hpp"
+#include "fzlmi/io/robot_config.hpp"
 
-namespace fzlmi::robot {
+namespace fzlmi::io {
 namespace {
 
-Eigen::Vector2d PositivePair(const io::ConfigNode& node, const std::string& key) {
-  const io::ConfigNode c = node[key];
+Eigen::Vector2d PositivePair(const ConfigNode& node, const std::string& key) {
+  const ConfigNode c = node[key];
   const Eigen::VectorXd v = c.AsVector(2);
   if (!(v.array() > 0.0).all()) c.Fail("every entry must be > 0");
   return v;
 }
 
-Eigen::Vector2d Pair(const io::ConfigNode& node, const std::string& key, const Eigen::Vector2d& fallback,
+Eigen::Vector2d Pair(const ConfigNode& node, const std::string& key, const Eigen::Vector2d& fallback,
                      bool nonnegative) {
   const auto c = node.Find(key);
   if (!c) return fallback;
@@ -21,12 +21,13 @@ Eigen::Vector2d Pair(const io::ConfigNode& node, const std::string& key, const E
 
 }  // namespace
 
-TwoLinkArmOptions ReadTwoLinkArmOptions(const io::ConfigNode& robot) {
+robot::TwoLinkArmOptions ReadTwoLinkArmOptions(const ConfigNode& robot) {
   if (!robot.IsMap()) robot.Fail("expected a map");
-  TwoLinkArmOptions o;
+  robot::TwoLinkArmOptions o;
   robot.Choice("model", {"two_link"}, "two_link");
-  o.variant = robot.Choice("variant", {"lagrangian", "paper"}, "lagrangian") == "paper" ? TwoLinkVariant::kPaper
-                                                                                       : TwoLinkVariant::kLagrangian;
+  o.variant = robot.Choice("variant", {"lagrangian", "paper"}, "lagrangian") == "paper"
+                  ? robot::TwoLinkVariant::kPaper
+                  : robot::TwoLinkVariant::kLagrangian;
   const Eigen::Vector2d m = PositivePair(robot, "masses");
   const Eigen::Vector2d l = PositivePair(robot, "lengths");
   o.m1 = m(0);
@@ -50,12 +51,12 @@ TwoLinkArmOptions ReadTwoLinkArmOptions(const io::ConfigNode& robot) {
   return o;
 }
 
-std::shared_ptr<TwoLinkArm> ReadTwoLinkArm(const io::ConfigNode& robot) {
-  return std::make_shared<TwoLinkArm>(ReadTwoLinkArmOptions(robot));
+std::shared_ptr<robot::TwoLinkArm> ReadTwoLinkArm(const ConfigNode& robot) {
+  return std::make_shared<robot::TwoLinkArm>(ReadTwoLinkArmOptions(robot));
 }
 
-std::unique_ptr<Manipulator> ReadManipulator(const io::ConfigNode& robot) {
-  return std::make_unique<DynamicManipulator<2>>(ReadTwoLinkArm(robot));
+std::unique_ptr<robot::Manipulator> ReadManipulator(const ConfigNode& robot) {
+  return std::make_unique<robot::DynamicManipulator<2>>(ReadTwoLinkArm(robot));
 }
 
-}  // namespace fzlmi::robot
+}  // namespace fzlmi::io

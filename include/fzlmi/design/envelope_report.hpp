@@ -3,14 +3,15 @@
 /// report.md of an envelope certificate: what was asked, the verdict and every failing
 /// item first, then the premises with their values and where they bind, the argument (the
 /// two ellipsoids), invariance against the room the envelope leaves, the bounds, the
-/// physical margins and the notes.
+/// physical margins and the notes. In design, beside the type it reports (as
+/// certificate_report.hpp), so io stays below design (docs/architecture.md).
 
 #include <string>
 #include <vector>
 
 #include "fzlmi/design/envelope_certificate.hpp"
 
-namespace fzlmi::io {
+namespace fzlmi::design {
 
 struct EnvelopeReportContext {
   std::string command;  ///< the command line
@@ -24,4 +25,4 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
 /// One line for the terminal: "certified (ob_envelope): |e| <= ..., |u| <= ...".
 std::string EnvelopeBriefReport(const design::EnvelopeCertificate& c);
 
-}  // namespace fzlmi::io
+}  // namespace fzlmi::design

@@ -1,9 +1,9 @@
-#include "fzlmi/io/envelope_report.hpp"
+#include "fzlmi/design/envelope_report.hpp"
 
 #include <cmath>
 #include <sstream>
 
-namespace fzlmi::io {
+namespace fzlmi::design {
 
 namespace {
 
@@ -149,4 +149,4 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
   return r.str();
 }
 
-}  // namespace fzlmi::io
+}  // namespace fzlmi::design
