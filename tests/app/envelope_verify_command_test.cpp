@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "support/files.hpp"
-#include "support/paper_certificate.hpp"
+#include "certify/support/paper_certificate.hpp"
 #include "support/run_cli.hpp"
-#include "support/shipped_envelope.hpp"
+#include "certify/support/shipped_envelope.hpp"
 
 namespace fzlmi::certify {
 namespace {

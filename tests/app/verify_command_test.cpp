@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "support/paper_certificate.hpp"
+#include "certify/support/paper_certificate.hpp"
 #include "support/files.hpp"
 #include "support/run_cli.hpp"
 
