@@ -46,6 +46,10 @@ find_path(ARB_INCLUDE_DIR arb.h PATH_SUFFIXES arb flint REQUIRED)
 find_path(FLINT_INCLUDE_DIR flint/flint.h REQUIRED)
 find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
 find_library(FLINT_LIBRARY flint REQUIRED)
+# GMP and MPFR, which FLINT and Arb are built on (libflint-dev depends on both): the static
+# fzlmi_internal calls their inline functions directly, so its users link them by name.
+find_library(GMP_LIBRARY gmp REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
 
 # ---- warnings and sanitizers for the project's own code ----
 add_library(fzlmi_warnings INTERFACE)
@@ -89,27 +93,42 @@ if(NOT FZLMI_LIBMVEC_LINKS)
 endif()
 
 # ---- the library: every src/<module>/*.cpp ----
+# Compiled once, with hidden visibility (include/fzlmi/core/export.hpp: only what a public
+# header declares is exported), into two libraries: the shared `fzlmi`, installed and used by
+# the command line and by consumers, and the static `fzlmi_internal` that the tests, benches
+# and fuzz targets link, since they also call the private units of src/ (the same objects:
+# what they test is what ships).
 file(GLOB_RECURSE FZLMI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(fzlmi SHARED ${FZLMI_SOURCES})
-add_library(fzlmi::fzlmi ALIAS fzlmi)
-set_target_properties(fzlmi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                       EXPORT_NAME fzlmi)
-target_include_directories(fzlmi
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+set(FZLMI_PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
+    ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${ARB_LIBRARY} ${FLINT_LIBRARY} OpenSSL::Crypto Threads::Threads)
+add_library(fzlmi_objects OBJECT ${FZLMI_SOURCES})
+set_target_properties(fzlmi_objects PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+                                               VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(fzlmi_objects
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR} ${ARB_INCLUDE_DIR} ${FLINT_INCLUDE_DIR})
-target_link_libraries(fzlmi
-  PUBLIC Eigen3::Eigen
-  PRIVATE fzlmi_warnings yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
-          ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${ARB_LIBRARY} ${FLINT_LIBRARY} OpenSSL::Crypto Threads::Threads)
-target_compile_definitions(fzlmi PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
+target_link_libraries(fzlmi_objects PUBLIC Eigen3::Eigen PRIVATE fzlmi_warnings ${FZLMI_PRIVATE_LIBS})
+target_compile_definitions(fzlmi_objects PRIVATE FZLMI_VERSION="${PROJECT_VERSION}")
 # Calls inside the library bind to the library's own definitions (no interposition of its
 # symbols by another object): GCC may then inline them and the linker calls them directly,
 # not through the PLT (the batched simulation was 1.3x slower without the first flag:
 # docs/performance.md).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(fzlmi PRIVATE -fno-semantic-interposition)
+  target_compile_options(fzlmi_objects PRIVATE -fno-semantic-interposition)
 endif()
+
+add_library(fzlmi SHARED $<TARGET_OBJECTS:fzlmi_objects>)
+add_library(fzlmi::fzlmi ALIAS fzlmi)
+set_target_properties(fzlmi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                       EXPORT_NAME fzlmi)
+target_include_directories(fzlmi
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fzlmi PUBLIC Eigen3::Eigen PRIVATE ${FZLMI_PRIVATE_LIBS})
 target_link_options(fzlmi PRIVATE -Wl,-Bsymbolic-functions)
+
+add_library(fzlmi_internal STATIC $<TARGET_OBJECTS:fzlmi_objects>)
+target_include_directories(fzlmi_internal PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fzlmi_internal PUBLIC Eigen3::Eigen ${FZLMI_PRIVATE_LIBS} ${MPFR_LIBRARY} ${GMP_LIBRARY})
 
 # ---- the command line: apps/fzlmi/*.cpp, one file per subcommand ----
 file(GLOB FZLMI_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/fzlmi/*.cpp)

@@ -6,7 +6,7 @@ foreach(src ${FZLMI_BENCH_SOURCES})
   string(REGEX REPLACE "_bench$" "" name ${name})
   add_executable(bench_${name} ${src})
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${ARB_INCLUDE_DIR} ${FLINT_INCLUDE_DIR})
-  target_link_libraries(bench_${name} PRIVATE fzlmi benchmark::benchmark Threads::Threads)
+  target_link_libraries(bench_${name} PRIVATE fzlmi_internal benchmark::benchmark Threads::Threads)
   target_compile_definitions(bench_${name} PRIVATE
     FZLMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FZLMI_SHARED_DIR="${FZLMI_SHARED_DIR}")
 endforeach()

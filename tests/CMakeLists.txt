@@ -14,12 +14,13 @@ foreach(src ${FZLMI_TEST_SOURCES})
   add_executable(${target} ${src})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests ${ARB_INCLUDE_DIR}
                              ${FLINT_INCLUDE_DIR})
-  target_link_libraries(${target} PRIVATE fzlmi fzlmi_warnings GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(${target} PRIVATE fzlmi_internal fzlmi_warnings GTest::gtest GTest::gmock GTest::gtest_main
                                           yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
   target_compile_definitions(${target} PRIVATE
     FZLMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FZLMI_SHARED_DIR="${FZLMI_SHARED_DIR}"
-    FZLMI_CLI="$<TARGET_FILE:fzlmi_cli>")
+    FZLMI_CLI="$<TARGET_FILE:fzlmi_cli>"
+    FZLMI_SHARED_LIBRARY="$<TARGET_FILE:fzlmi>")
   add_dependencies(${target} fzlmi_cli)
   set(labels ${module})
   if(EXISTS ${dir}/${unit}_test.long)

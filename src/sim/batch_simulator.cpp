@@ -391,6 +391,9 @@ std::vector<SimulationSummary> SimulateBatch(std::span<ClosedLoop<N>* const> loo
   }
 }
 
+// Explicit instantiations of public templates: exported like the header that declares them
+// (include/fzlmi/core/export.hpp; an instantiation takes the visibility in force where it is).
+FZLMI_PUBLIC_BEGIN
 template std::vector<SimulationSummary> SimulateBatch<2>(std::span<ClosedLoop<2>* const>,
                                                          std::span<const Eigen::VectorXd>, const SimulationOptions&,
                                                          std::span<const std::vector<SampleObserver<2>*>>,
@@ -398,5 +401,6 @@ template std::vector<SimulationSummary> SimulateBatch<2>(std::span<ClosedLoop<2>
 template std::vector<SimulationSummary> SimulateBatch<Eigen::Dynamic>(
     std::span<ClosedLoop<Eigen::Dynamic>* const>, std::span<const Eigen::VectorXd>, const SimulationOptions&,
     std::span<const std::vector<SampleObserver<Eigen::Dynamic>*>>, std::span<Eigen::VectorXd>);
+FZLMI_PUBLIC_END
 
 }  // namespace fzlmi::sim

@@ -396,7 +396,11 @@ void ClosedLoop<N>::DerivativeTwoLink(double t, const Eigen::VectorXd& y, Eigen:
   }
 }
 
+// Explicit instantiations of public templates: exported like the header that declares them
+// (include/fzlmi/core/export.hpp; an instantiation takes the visibility in force where it is).
+FZLMI_PUBLIC_BEGIN
 template class ClosedLoop<2>;
 template class ClosedLoop<Eigen::Dynamic>;
+FZLMI_PUBLIC_END
 
 }  // namespace fzlmi::sim

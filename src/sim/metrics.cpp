@@ -155,9 +155,13 @@ std::string TrajectoryRecorder<N>::Csv() const {
   return out;
 }
 
+// Explicit instantiations of public templates: exported like the header that declares them
+// (include/fzlmi/core/export.hpp; an instantiation takes the visibility in force where it is).
+FZLMI_PUBLIC_BEGIN
 template class RunMetrics<2>;
 template class RunMetrics<Eigen::Dynamic>;
 template class TrajectoryRecorder<2>;
 template class TrajectoryRecorder<Eigen::Dynamic>;
+FZLMI_PUBLIC_END
 
 }  // namespace fzlmi::sim

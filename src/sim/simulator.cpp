@@ -368,11 +368,15 @@ SimulationSummary Simulate(ClosedLoop<N>& sys, const Eigen::VectorXd& y0, const 
   return finish(Termination::kCompleted, "");
 }
 
+// Explicit instantiations of public templates: exported like the header that declares them
+// (include/fzlmi/core/export.hpp; an instantiation takes the visibility in force where it is).
+FZLMI_PUBLIC_BEGIN
 template SimulationSummary Simulate<2>(ClosedLoop<2>&, const Eigen::VectorXd&, const SimulationOptions&,
                                        const std::vector<SampleObserver<2>*>&, Eigen::VectorXd*);
 template SimulationSummary Simulate<Eigen::Dynamic>(ClosedLoop<Eigen::Dynamic>&, const Eigen::VectorXd&,
                                                     const SimulationOptions&,
                                                     const std::vector<SampleObserver<Eigen::Dynamic>*>&,
                                                     Eigen::VectorXd*);
+FZLMI_PUBLIC_END
 
 }  // namespace fzlmi::sim

@@ -11,7 +11,7 @@ foreach(src ${FZLMI_FUZZ_SOURCES})
   string(REGEX REPLACE "_fuzz$" "" name ${name})
   add_executable(fuzz_${name} ${src})
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(fuzz_${name} PRIVATE fzlmi)
+  target_link_libraries(fuzz_${name} PRIVATE fzlmi_internal)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name})
   add_test(NAME fuzz_${name}

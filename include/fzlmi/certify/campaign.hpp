@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::certify {
 
 struct CampaignProgress {
@@ -81,3 +85,5 @@ class ProgressBar {
 std::string FormatDuration(double seconds);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

@@ -12,6 +12,9 @@
 #include "fzlmi/certify/checks.hpp"
 #include "fzlmi/certify/run_sampling.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -68,3 +71,5 @@ struct CampaignResult {
 void Reduce(CampaignResult* result);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

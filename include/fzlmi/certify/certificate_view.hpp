@@ -12,6 +12,9 @@
 
 #include "fzlmi/design/certificate_status.hpp"
 #include "fzlmi/design/condition.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -51,3 +54,5 @@ struct CertificateView {
 CertificateView ReadCertificateJson(const std::string& text, const std::string& name);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

@@ -28,6 +28,9 @@
 #include <string>
 
 #include "fzlmi/control/projection.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -124,3 +127,5 @@ class RunChecker {
 double Ratio(double observed, double bound);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

@@ -42,6 +42,9 @@
 
 #include "fzlmi/certify/checks.hpp"
 #include "fzlmi/design/envelope_certificate.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -177,3 +180,5 @@ inline double IntervalRatio(double x, const robot::Interval& iv) {
 }
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

@@ -26,6 +26,9 @@
 #include "fzlmi/certify/reference_signal.hpp"
 #include "fzlmi/design/envelope.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -72,3 +75,5 @@ EnvelopeRun SampleEnvelopeRun(const design::OperatingEnvelope& envelope, const E
                               std::uint64_t seed, int index);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

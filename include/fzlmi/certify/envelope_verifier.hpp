@@ -26,6 +26,9 @@
 #include "fzlmi/design/envelope_certificate.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -114,3 +117,5 @@ class EnvelopeVerifier {
 };
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

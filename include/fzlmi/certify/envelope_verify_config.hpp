@@ -19,9 +19,14 @@
 
 #include "fzlmi/certify/envelope_verifier.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
 EnvelopeVerifySettings ReadEnvelopeVerifySettings(const io::ConfigNode& root);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

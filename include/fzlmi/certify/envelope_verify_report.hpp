@@ -14,6 +14,9 @@
 
 #include "fzlmi/certify/envelope_verifier.hpp"
 #include "fzlmi/core/staged_output.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -45,3 +48,5 @@ void WriteEnvelopeVerifyOutputs(const EnvelopeVerifier& v, const EnvelopeCampaig
 std::string EnvelopeVerifySummary(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

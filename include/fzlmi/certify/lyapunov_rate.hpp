@@ -13,6 +13,10 @@
 
 #include <Eigen/Core>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::certify {
 
 /// The constant matrices of the loop and of V.
@@ -37,3 +41,5 @@ struct LoopSnapshot {
 double LyapunovRate(const LyapunovRateData& data, const LoopSnapshot& snap, double* v_z = nullptr);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

@@ -12,6 +12,9 @@
 #include <string>
 
 #include "fzlmi/sim/reference.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -42,3 +45,5 @@ struct ReferenceSignal {
 };
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

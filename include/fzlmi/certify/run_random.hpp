@@ -10,6 +10,10 @@
 
 #include <cstdint>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::certify {
 
 class RunRandom {
@@ -40,3 +44,5 @@ class RunRandom {
 std::uint64_t Mix64(std::uint64_t x);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

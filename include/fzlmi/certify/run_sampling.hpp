@@ -26,6 +26,9 @@
 
 #include "fzlmi/certify/reference_signal.hpp"
 #include "fzlmi/robot/manipulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -133,3 +136,5 @@ struct RunScenario {
 RunScenario SampleRun(const SamplingOptions& options, std::uint64_t seed, int index);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

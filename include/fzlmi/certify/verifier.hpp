@@ -27,6 +27,9 @@
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
 #include "fzlmi/sim/scenario.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -140,3 +143,5 @@ class Verifier {
 CertifiedClaims ClaimsFromCertificate(const CertificateView& c, BoundForms forms);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

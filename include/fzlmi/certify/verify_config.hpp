@@ -24,6 +24,9 @@
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/sim/scenario.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -34,3 +37,5 @@ VerifySettings ReadVerifySettings(const io::Config& config, const sim::Scenario&
 VerifySettings DefaultVerifySettings(const sim::Scenario& scenario);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

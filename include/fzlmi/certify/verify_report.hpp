@@ -16,6 +16,9 @@
 #include "fzlmi/certify/campaign_result.hpp"
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/core/staged_output.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::certify {
 
@@ -42,3 +45,5 @@ std::string ReplayConfigYaml(const Verifier& v, int index, const std::string& co
 void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, StagedOutput* out);
 
 }  // namespace fzlmi::certify
+
+FZLMI_PUBLIC_END

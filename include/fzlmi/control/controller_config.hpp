@@ -11,6 +11,9 @@
 
 #include "fzlmi/control/projection.hpp"
 #include "fzlmi/linalg/lyapunov.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::control {
 
@@ -89,3 +92,5 @@ bool IsSymmetricPositiveDefinite(const Eigen::MatrixXd& M);
 void PlantMatrices(int n, Eigen::MatrixXd* A, Eigen::MatrixXd* B, Eigen::MatrixXd* C);
 
 }  // namespace fzlmi::control
+
+FZLMI_PUBLIC_END

@@ -12,6 +12,10 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::control {
 
 /// The second line of (11)/(12), used on the boundary when the unprojected update points
@@ -77,3 +81,5 @@ double RestoreBox(double lower, double upper, Eigen::Ref<Eigen::VectorXd> theta)
 double RestoreFrobeniusWithLowerBound(double lower, double bound, Eigen::Ref<Eigen::VectorXd> theta);
 
 }  // namespace fzlmi::control
+
+FZLMI_PUBLIC_END

@@ -6,6 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi {
 
 /// Bad input: a config, a file, a flag or an argument that is malformed or out of
@@ -24,3 +28,5 @@ class NumericalError : public std::runtime_error {
 };
 
 }  // namespace fzlmi
+
+FZLMI_PUBLIC_END

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi {
 
 class StagedOutput {
@@ -43,3 +47,5 @@ class StagedOutput {
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace fzlmi
+
+FZLMI_PUBLIC_END

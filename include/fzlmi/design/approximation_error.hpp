@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::design {
 
 /// Where eps0 came from and, for a fitted one, what the fit found, per joint.
@@ -32,3 +36,5 @@ struct ApproximationErrorReport {
 };
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -26,6 +26,9 @@
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/robot/manipulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -63,3 +66,5 @@ double ApproximationError(const robot::Manipulator& model, const fuzzy::FuzzyRul
                           const Eigen::VectorXd& theta, const Eigen::VectorXd& q);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -30,6 +30,9 @@
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/gain_search.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -96,3 +99,5 @@ BmiRefinementResult RefineGainsBmi(Condition c, const LambdaSet& set, const LogG
                                    const BmiRefinementOptions& options);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "fzlmi/design/certification.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -35,3 +38,5 @@ std::vector<std::string> WriteCertificatePlots(const Certificate& c,
                                                const std::function<std::filesystem::path(const std::string&)>& path_for);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -5,6 +5,10 @@
 
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::design {
 
 /// A scaled-set condition (sf, ob57, obd) rests on premises the config asserts (eps0, omega0,
@@ -28,3 +32,5 @@ CertificateStatus ParseCertificateStatus(const std::string& text, const std::str
 bool ConditionHoldsOnItsSet(CertificateStatus s);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -21,6 +21,9 @@
 #include "fzlmi/design/margins.hpp"
 #include "fzlmi/design/ultimate_bounds.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -122,3 +125,5 @@ std::string CertificateToJson(const Certificate& c);
 Certificate CertificateFromJson(const std::string& text);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -17,6 +17,9 @@
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/robot/manipulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -53,3 +56,5 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
 Certificate CertifyAsConfigured(const CertifySetup& setup);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

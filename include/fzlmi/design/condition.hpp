@@ -22,6 +22,9 @@
 #include <vector>
 
 #include "fzlmi/design/loop_matrices.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -72,3 +75,5 @@ Eigen::VectorXd ObserverLinearTerm(const LoopMatrices& m, const Eigen::MatrixXd&
                                    const Eigen::VectorXd& zeta, const Eigen::VectorXd& r_f);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

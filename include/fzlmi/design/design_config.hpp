@@ -19,6 +19,9 @@
 
 #include "fzlmi/design/design_search.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -28,3 +31,5 @@ namespace fzlmi::design {
 void ReadDesignSection(const io::ConfigNode& node, int n, DesignOptions* o);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

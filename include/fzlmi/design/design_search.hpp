@@ -9,6 +9,9 @@
 
 #include "fzlmi/design/bmi_refinement.hpp"
 #include "fzlmi/design/gain_search.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -31,3 +34,5 @@ GainSearchResult DesignGains(const Gains& start, const LambdaSet& set, const Bou
 double RefinementScale(const GainEvaluation& e, const GainSearchOptions& o);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -12,6 +12,9 @@
 #include <string>
 
 #include "fzlmi/robot/two_link_enclosure.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -56,3 +59,5 @@ struct OperatingEnvelope {
 };
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

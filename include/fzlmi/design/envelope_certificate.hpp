@@ -29,6 +29,9 @@
 #include "fzlmi/design/envelope.hpp"
 #include "fzlmi/design/envelope_fits.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -204,3 +207,5 @@ EnvelopeCertificate CertifyEnvelope(const OperatingEnvelope& envelope, const Con
 Verdict DecideVerdict(const EnvelopeCertificate& c, std::vector<std::string>* reasons);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -9,6 +9,9 @@
 #include <string>
 
 #include "fzlmi/design/envelope_certificate.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -22,3 +25,5 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
 bool IsEnvelopeCertificateJson(const std::string& text);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

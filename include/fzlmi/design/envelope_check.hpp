@@ -11,6 +11,9 @@
 
 #include "fzlmi/design/envelope_certificate.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -35,3 +38,5 @@ EnvelopeCheckResult CheckEnvelopeCertificate(const EnvelopeCertificate& claimed,
                                              const std::string& config_sha256);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -8,6 +8,9 @@
 #include "fzlmi/design/envelope.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -16,3 +19,5 @@ namespace fzlmi::design {
 OperatingEnvelope ReadOperatingEnvelope(const io::ConfigNode& envelope, const robot::TwoLinkArmOptions& robot);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

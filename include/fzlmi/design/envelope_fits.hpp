@@ -31,6 +31,9 @@
 #include "fzlmi/design/envelope.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -130,3 +133,5 @@ std::pair<double, double> FitErrorAt(const OperatingEnvelope& envelope, const fu
 }  // namespace internal
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "fzlmi/design/envelope_certificate.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -26,3 +29,5 @@ std::string EnvelopeCertificateReport(const design::EnvelopeCertificate& c, cons
 std::string EnvelopeBriefReport(const design::EnvelopeCertificate& c);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

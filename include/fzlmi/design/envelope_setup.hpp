@@ -13,6 +13,9 @@
 #include "fzlmi/design/envelope_fits.hpp"
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -55,3 +58,5 @@ void AddApproximationFits(const EnvelopeSetup& setup, EnvelopeCertificate* cert)
 const std::vector<std::string>& CertifiedSections();
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

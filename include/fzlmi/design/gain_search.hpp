@@ -27,6 +27,9 @@
 #include "fzlmi/design/margins.hpp"
 #include "fzlmi/design/ultimate_bounds.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -149,3 +152,5 @@ struct GainSearchResult {
 GainSearchResult SearchGains(const Gains& start, const GainEvaluator& evaluator);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -10,6 +10,10 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::design {
 
 /// Gains per joint: row i of `pd` is K_i = [kp_i kd_i]; row i of `observer` is
@@ -35,3 +39,5 @@ struct LoopMatrices {
 };
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

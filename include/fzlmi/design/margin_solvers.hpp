@@ -11,6 +11,9 @@
 
 #include "fzlmi/design/margins.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -33,3 +36,5 @@ std::vector<std::string> AvailableMarginSolvers();
 MarginSolver MakeMarginSolver(const std::string& name, const lmi::BarrierSolverOptions& barrier = {});
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -21,6 +21,9 @@
 #include "fzlmi/design/spec_family.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -111,3 +114,5 @@ ScaleMarginResult ComputeScaleMargin(Condition c, const LambdaSet& set, const Ga
                                      const MarginSolver& solver, const ScaleMarginOptions& options);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -16,6 +16,9 @@
 #include "fzlmi/design/loop_matrices.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -59,3 +62,5 @@ SpecVariables UnpackSpecVariables(Condition condition, int n, const Eigen::Vecto
 Eigen::VectorXd PackSpecVariables(Condition condition, const SpecVariables& v);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

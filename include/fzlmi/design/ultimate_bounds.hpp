@@ -11,6 +11,9 @@
 
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -68,3 +71,5 @@ UltimateBounds ComputeUltimateBounds(Condition c, const LambdaSet& set, const Lo
 std::vector<std::string> BoundAssumptions(Condition c, const BoundInputs& in);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -31,6 +31,9 @@
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/robot/manipulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
@@ -108,3 +111,5 @@ LambdaSet RandomSpecSamples(const GridSpec& spec, int count, unsigned seed);
 LambdaSet BoundingBoxVertices(const LambdaSet& set, Condition c);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -17,6 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::design {
 
 /// One point of the uncertainty set.
@@ -86,3 +90,5 @@ std::vector<double> UniformGrid(double lo, double hi, int count);
 std::vector<Eigen::VectorXd> RegionGrid(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int count);
 
 }  // namespace fzlmi::design
+
+FZLMI_PUBLIC_END

@@ -17,6 +17,9 @@
 #include <vector>
 
 #include "fzlmi/fuzzy/gaussian_partition.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::fuzzy {
 
@@ -107,3 +110,5 @@ class FuzzyRuleBases {
 FuzzyRuleBases::Options DefaultRuleBases(int n);
 
 }  // namespace fzlmi::fuzzy
+
+FZLMI_PUBLIC_END

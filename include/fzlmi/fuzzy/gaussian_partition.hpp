@@ -7,6 +7,10 @@
 #include <cmath>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::fuzzy {
 
 class GaussianPartition {
@@ -141,3 +145,5 @@ inline void GaussianPartition::EvaluateNormalizedFixed(double z, double* mu) con
 }
 
 }  // namespace fzlmi::fuzzy
+
+FZLMI_PUBLIC_END

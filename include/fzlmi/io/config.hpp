@@ -11,6 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::io {
 
 namespace internal {
@@ -111,3 +115,5 @@ class Config {
 };
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::io {
 
 /// A matrix value at a key path ({"controller", "K"}), written as a list of rows.
@@ -24,3 +28,5 @@ std::string ConfigWithValues(const std::string& file, const std::vector<ConfigMa
                              const std::string& header);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

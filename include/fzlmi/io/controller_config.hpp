@@ -5,6 +5,9 @@
 
 #include "fzlmi/control/controller_config.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::io {
 
@@ -17,3 +20,5 @@ namespace fzlmi::io {
 control::ControllerConfig ReadControllerConfig(const ConfigNode& controller, int n);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

@@ -7,9 +7,15 @@
 
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::io {
 
 /// Lower-case hex SHA-256 of `bytes`.
 std::string Sha256Hex(const std::string& bytes);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

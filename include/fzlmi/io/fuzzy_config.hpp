@@ -16,6 +16,9 @@
 
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::io {
 
@@ -26,3 +29,5 @@ fuzzy::FuzzyRuleBases::Options ReadFuzzyRuleBases(const std::optional<ConfigNode
 std::string VariableName(int v, int n);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

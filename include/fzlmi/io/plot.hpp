@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::io {
 
 struct PlotSeries {
@@ -58,3 +62,5 @@ std::string GnuplotScript(const PlotFigure& figure, const std::filesystem::path&
 }  // namespace internal
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

@@ -18,6 +18,9 @@
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/robot/manipulator.hpp"
 #include "fzlmi/robot/two_link_arm.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::io {
 
@@ -32,3 +35,5 @@ std::shared_ptr<robot::TwoLinkArm> ReadTwoLinkArm(const ConfigNode& robot);
 std::unique_ptr<robot::Manipulator> ReadManipulator(const ConfigNode& robot);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

@@ -10,6 +10,9 @@
 
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/sim/scenario.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::io {
 
@@ -21,3 +24,5 @@ sim::SimulationConfig ReadSimulationConfig(const std::optional<ConfigNode>& simu
 sim::Scenario ReadScenario(const Config& config);
 
 }  // namespace fzlmi::io
+
+FZLMI_PUBLIC_END

@@ -8,6 +8,10 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::linalg {
 
 /// Outcome of a Lyapunov solve (a status, not an error: OSQP-like).
@@ -62,3 +66,5 @@ bool SolveQuasiTriangularLyapunov(const Eigen::MatrixXd& T, const Eigen::MatrixX
 }  // namespace internal
 
 }  // namespace fzlmi::linalg
+
+FZLMI_PUBLIC_END

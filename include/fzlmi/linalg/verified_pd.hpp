@@ -50,6 +50,10 @@
 #include <limits>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::linalg {
 
 /// Options of VerifiedLambdaMin.
@@ -107,3 +111,5 @@ bool PlainCholesky(Eigen::MatrixXd* a);
 }  // namespace internal
 
 }  // namespace fzlmi::linalg
+
+FZLMI_PUBLIC_END

@@ -16,6 +16,10 @@
 #include <utility>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::lmi {
 
 class AffineExpression;
@@ -185,3 +189,5 @@ LmiConstraint operator<=(const AffineExpression& a, AffineExpression b);
 LmiConstraint operator<=(const AffineExpression& a, double s);
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -24,6 +24,9 @@
 #include <vector>
 
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::lmi {
 
@@ -255,3 +258,5 @@ class BarrierSolver {
 void ValidateSdpProblem(const SdpProblem& problem);
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -20,6 +20,9 @@
 
 #include "fzlmi/lmi/affine_expression.hpp"
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::lmi {
 
@@ -89,3 +92,5 @@ class LmiProblem {
 };
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -22,6 +22,9 @@
 #include <vector>
 
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::lmi {
 
@@ -57,3 +60,5 @@ struct RandomSdp {
 RandomSdp GenerateRandomSdp(const RandomSdpOptions& options);
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -15,6 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::lmi {
 
 /// One entry (row <= col, 0-based) of a symmetric coefficient matrix.
@@ -56,3 +60,5 @@ struct SdpProblem {
 };
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -32,6 +32,9 @@
 #include <string_view>
 
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::lmi {
 
@@ -70,3 +73,5 @@ bool IsWellFormed(const SdpProblem& problem, std::string* why);
 void AccumulateCoefficient(const SdpBlock& block, const BlockCoefficient& coef, double scale, Eigen::MatrixXd* out);
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

@@ -26,6 +26,9 @@
 
 #include "fzlmi/linalg/verified_pd.hpp"
 #include "fzlmi/lmi/sdp_problem.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::lmi {
 
@@ -117,3 +120,5 @@ void AssembleBlock(const SdpProblem& problem, int b, const Eigen::VectorXd& x, b
 }  // namespace internal
 
 }  // namespace fzlmi::lmi
+
+FZLMI_PUBLIC_END

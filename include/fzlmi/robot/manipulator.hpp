@@ -13,6 +13,10 @@
 #include <memory>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::robot {
 
 /// Which of the uncertainty terms of (1) act on the arm (section 5: "tau_d effect",
@@ -191,3 +195,5 @@ class DynamicManipulator final : public Manipulator {
 };
 
 }  // namespace fzlmi::robot
+
+FZLMI_PUBLIC_END

@@ -15,6 +15,9 @@
 #include <string>
 
 #include "fzlmi/robot/manipulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::robot {
 
@@ -93,3 +96,5 @@ class TwoLinkArm final : public BasicManipulator<2> {
 };
 
 }  // namespace fzlmi::robot
+
+FZLMI_PUBLIC_END

@@ -14,6 +14,9 @@
 #include <vector>
 
 #include "fzlmi/robot/two_link_arm.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::robot {
 
@@ -98,3 +101,5 @@ struct DriftBound {
 DriftBound EncloseDriftNorm(const TwoLinkParameterBox& params, const StateBox& box, const EnclosureOptions& options);
 
 }  // namespace fzlmi::robot
+
+FZLMI_PUBLIC_END

@@ -15,6 +15,9 @@
 #include <vector>
 
 #include "fzlmi/sim/simulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -24,6 +27,7 @@ namespace fzlmi::sim {
 /// run, loops[i]->sample() holds the sample at t_end as after Simulate; after a run that
 /// stopped early it is unspecified (the batched stages do not write it).
 template <int N>
+FZLMI_EXPORT  // as Simulate
 std::vector<SimulationSummary> SimulateBatch(std::span<ClosedLoop<N>* const> loops, std::span<const Eigen::VectorXd> y0,
                                              const SimulationOptions& options,
                                              std::span<const std::vector<SampleObserver<N>*>> observers,
@@ -39,3 +43,5 @@ extern template std::vector<SimulationSummary> SimulateBatch<Eigen::Dynamic>(
     std::span<const std::vector<SampleObserver<Eigen::Dynamic>*>>, std::span<Eigen::VectorXd>);
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

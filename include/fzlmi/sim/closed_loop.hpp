@@ -18,6 +18,9 @@
 #include "fzlmi/fuzzy/fuzzy_basis.hpp"
 #include "fzlmi/robot/manipulator.hpp"
 #include "fzlmi/sim/reference.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -144,3 +147,5 @@ extern template class ClosedLoop<2>;
 extern template class ClosedLoop<Eigen::Dynamic>;
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "fzlmi/sim/closed_loop.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -78,3 +81,5 @@ extern template class TrajectoryRecorder<2>;
 extern template class TrajectoryRecorder<Eigen::Dynamic>;
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

@@ -6,6 +6,10 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
+
 namespace fzlmi::sim {
 
 struct Reference {
@@ -35,3 +39,5 @@ struct Reference {
 const char* ToString(Reference::Kind k);
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

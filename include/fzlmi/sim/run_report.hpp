@@ -8,6 +8,9 @@
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/scenario.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -17,3 +20,5 @@ std::string RunSummaryJson(const Scenario& scenario, const ClosedLoop<2>& loop, 
                            const RunMetrics<2>& metrics, const std::string& config_file);
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

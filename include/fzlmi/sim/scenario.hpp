@@ -15,6 +15,9 @@
 #include "fzlmi/sim/closed_loop.hpp"
 #include "fzlmi/sim/reference.hpp"
 #include "fzlmi/sim/simulator.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -67,3 +70,5 @@ struct BuiltScenario {
 BuiltScenario BuildScenario(const Scenario& scenario);
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END

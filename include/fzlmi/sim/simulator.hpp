@@ -15,6 +15,9 @@
 #include <vector>
 
 #include "fzlmi/sim/closed_loop.hpp"
+#include "fzlmi/core/export.hpp"
+
+FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::sim {
 
@@ -96,6 +99,7 @@ std::string StepBudgetSpent(const SimulationOptions& options, double t);
 /// Integrates `system` from y0 over [0, t_end]. Throws InputError if options or y0 are invalid.
 /// `y_final`, when given, receives the last accepted state.
 template <int N>
+FZLMI_EXPORT  // a function template: its instantiations are exported with it (not constrained by Eigen's types)
 SimulationSummary Simulate(ClosedLoop<N>& system, const Eigen::VectorXd& y0, const SimulationOptions& options,
                            const std::vector<SampleObserver<N>*>& observers, Eigen::VectorXd* y_final = nullptr);
 
@@ -107,3 +111,5 @@ extern template SimulationSummary Simulate<Eigen::Dynamic>(ClosedLoop<Eigen::Dyn
                                                            Eigen::VectorXd*);
 
 }  // namespace fzlmi::sim
+
+FZLMI_PUBLIC_END
