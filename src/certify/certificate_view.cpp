@@ -82,9 +82,7 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
   const Reader r{name};
   CertificateView c;
   const std::string status = r.Str(j, "status", "status");
-  if (status != "condition_holds" && status != "scaled_diagnostic" && status != "not_certified")
-    r.Fail("status", "must be condition_holds, scaled_diagnostic or not_certified (a scaled-set condition is never certified)");
-  c.status = design::ParseCertificateStatus(status, "status");
+  c.status = design::ParseCertificateStatus(status, r.name + ": key 'status'");
   const json& reasons = r.At(j, "reasons", "reasons");
   if (!reasons.is_array()) r.Fail("reasons", "expected a list");
   for (const auto& s : reasons) {
@@ -92,8 +90,7 @@ CertificateView ReadCertificateJson(const std::string& text, const std::string& 
     c.reasons.push_back(s.get<std::string>());
   }
   const std::string condition = r.Str(j, "condition", "condition");
-  if (condition != "sf" && condition != "ob57" && condition != "obd") r.Fail("condition", "must be sf, ob57 or obd");
-  c.condition = design::ParseCondition(condition);
+  c.condition = design::ParseCondition(condition, r.name + ": key 'condition'");
   c.condition_form = j.contains("condition_form") && j["condition_form"].is_string() ? j["condition_form"].get<std::string>() : "";
   for (auto [key, out] : {std::pair<const char*, std::string*>{"route", &c.route}, {"mode", &c.mode}, {"set", &c.set}})
     *out = j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";

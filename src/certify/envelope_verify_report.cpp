@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fzlmi/core/error.hpp"
+#include "core/json_eigen.hpp"
 #include "fzlmi/core/version.hpp"
 #include "fzlmi/io/plot.hpp"
 
@@ -18,19 +19,10 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json Vec(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v(i)));
-  return a;
-}
-
-json Mat(const Eigen::MatrixXd& m) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(Vec(m.row(i).transpose()));
-  return a;
-}
+// (core/json_eigen.hpp: one JSON form of numbers and matrices; ordered, as reports are)
+json Num(double v) { return fzlmi::internal::Number<json>(v); }
+json Vec(const Eigen::VectorXd& v) { return fzlmi::internal::Vector<json>(v); }
+json Mat(const Eigen::MatrixXd& m) { return fzlmi::internal::Matrix<json>(m); }
 
 json Iv(const robot::Interval& iv) { return json::array({iv.lo, iv.hi}); }
 

@@ -5,16 +5,11 @@
 #include <sstream>
 
 #include "fzlmi/io/plot.hpp"
+#include "core/number_text.hpp"
 
 namespace fzlmi::design {
 
-std::string ReportNumber(double v, int precision) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
+std::string ReportNumber(double v, int precision) { return fzlmi::internal::NumberText(v, precision); }
 
 namespace {
 

@@ -17,7 +17,7 @@ CertificateStatus ParseCertificateStatus(const std::string& text, const std::str
   for (CertificateStatus s :
        {CertificateStatus::kConditionHolds, CertificateStatus::kScaledDiagnostic, CertificateStatus::kNotCertified})
     if (text == ToString(s)) return s;
-  throw InputError(what + " must be condition_holds, scaled_diagnostic or not_certified");
+  throw InputError(what + ": expected condition_holds, scaled_diagnostic or not_certified, got '" + text + "'");
 }
 
 bool ConditionHoldsOnItsSet(CertificateStatus s) {

@@ -11,15 +11,17 @@
 #include "fzlmi/linalg/lyapunov.hpp"
 #include "fzlmi/design/spec_family.hpp"
 #include "fzlmi/lmi/verification.hpp"
+#include "core/json_eigen.hpp"
+#include "core/number_text.hpp"
 
 namespace fzlmi::design {
 
 const char* ToString(Route r) { return r == Route::kSynthesis ? "synthesis" : "lyapunov"; }
 
-Route ParseRoute(const std::string& text) {
+Route ParseRoute(const std::string& text, const std::string& what) {
   if (text == "synthesis") return Route::kSynthesis;
   if (text == "lyapunov") return Route::kLyapunov;
-  throw InputError("route '" + text + "': expected synthesis or lyapunov");
+  throw InputError(what + ": expected synthesis or lyapunov, got '" + text + "'");
 }
 
 bool CertifyOptions::IsValid(std::string* why) const {
@@ -42,12 +44,7 @@ double MaxEig(const Eigen::MatrixXd& S) {
   return ev(ev.size() - 1);
 }
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string Num(double v) { return fzlmi::internal::NumberText(v); }
 
 PointReport Report(const LambdaSet& set, int k, double eig) {
   PointReport p;
@@ -256,48 +253,16 @@ namespace {
 
 using nlohmann::json;
 
-json JNum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-double GetNum(const json& j, const char* key) {
-  if (!j.contains(key)) throw InputError(std::string("certificate: missing key '") + key + "'");
-  const json& v = j.at(key);
-  if (v.is_null()) return std::numeric_limits<double>::infinity();
-  if (!v.is_number()) throw InputError(std::string("certificate: key '") + key + "' is not a number");
-  return v.get<double>();
-}
-
-std::string GetStr(const json& j, const char* key) {
-  if (!j.contains(key) || !j.at(key).is_string())
-    throw InputError(std::string("certificate: key '") + key + "' missing or not a string");
-  return j.at(key).get<std::string>();
-}
-
-json Mat(const Eigen::MatrixXd& M) {
-  json rows = json::array();
-  for (int i = 0; i < M.rows(); ++i) {
-    json r = json::array();
-    for (int j = 0; j < M.cols(); ++j) r.push_back(M(i, j));
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-Eigen::MatrixXd GetMat(const json& j, const char* key) {
-  if (!j.contains(key) || !j.at(key).is_array()) throw InputError(std::string("certificate: key '") + key + "' is not a matrix");
-  const json& a = j.at(key);
-  const int rows = static_cast<int>(a.size());
-  const int cols = rows ? static_cast<int>(a[0].size()) : 0;
-  Eigen::MatrixXd M(rows, cols);
-  for (int i = 0; i < rows; ++i) {
-    if (!a[i].is_array() || static_cast<int>(a[i].size()) != cols)
-      throw InputError(std::string("certificate: key '") + key + "' has ragged rows");
-    for (int k = 0; k < cols; ++k) {
-      if (!a[i][k].is_number()) throw InputError(std::string("certificate: key '") + key + "' holds a non-number");
-      M(i, k) = a[i][k].get<double>();
-    }
-  }
-  return M;
-}
+// One JSON form of numbers and matrices for every document (core/json_eigen.hpp); the
+// reads name the key, and a bound written as null (not proved) reads back as +inf.
+constexpr const char* kDocument = "certificate";
+json JNum(double v) { return fzlmi::internal::Number(v); }
+json Mat(const Eigen::MatrixXd& M) { return fzlmi::internal::Matrix(M); }
+json Vec(const Eigen::VectorXd& v) { return fzlmi::internal::Vector(v); }
+double GetNum(const json& j, const char* key) { return fzlmi::internal::GetNumberOrInf(j, key, kDocument); }
+std::string GetStr(const json& j, const char* key) { return fzlmi::internal::GetString(j, key, kDocument); }
+Eigen::MatrixXd GetMat(const json& j, const char* key) { return fzlmi::internal::GetMatrix(j, key, kDocument); }
+Eigen::VectorXd GetVec(const json& j, const char* key) { return fzlmi::internal::GetVector(j, key, kDocument); }
 
 json PointJson(const PointReport& p) {
   json j;
@@ -323,23 +288,6 @@ PointReport PointFromJson(const json& j) {
   for (const auto& name : p.names) p.coords.push_back(j.at("coordinates").at(name).get<double>());
   p.min_eigenvalue = GetNum(j, "min_eigenvalue");
   return p;
-}
-
-json Vec(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(JNum(v(i)));
-  return a;
-}
-
-Eigen::VectorXd GetVec(const json& j, const char* key) {
-  const json& a = j.at(key);
-  if (!a.is_array()) throw InputError(std::string("certificate: key '") + key + "' must be an array of numbers");
-  Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_number()) throw InputError(std::string("certificate: key '") + key + "' must be an array of numbers");
-    v(static_cast<Eigen::Index>(i)) = a[i].get<double>();
-  }
-  return v;
 }
 
 json ApproximationJson(const ApproximationErrorReport& a) {
@@ -472,15 +420,9 @@ Certificate CertificateFromJson(const std::string& text) {
     Certificate c;
     c.status = ParseCertificateStatus(GetStr(j, "status"), "certificate: key 'status'");
     c.reasons = j.at("reasons").get<std::vector<std::string>>();
-    const std::string condition = GetStr(j, "condition");
-    if (condition != "sf" && condition != "ob57" && condition != "obd")
-      throw InputError("certificate: key 'condition' must be sf, ob57 or obd");
-    c.condition = ParseCondition(condition);
+    c.condition = ParseCondition(GetStr(j, "condition"), "certificate: key 'condition'");
     c.condition_form = GetStr(j, "condition_form");
-    const std::string route = GetStr(j, "route");
-    if (route != "synthesis" && route != "lyapunov")
-      throw InputError("certificate: key 'route' must be synthesis or lyapunov");
-    c.route = ParseRoute(route);
+    c.route = ParseRoute(GetStr(j, "route"), "certificate: key 'route'");
     c.mode = ParseUncertaintyMode(GetStr(j, "mode"), "certificate: key 'mode'");
     c.set = GetStr(j, "set");
     c.points = j.at("points").get<int>();

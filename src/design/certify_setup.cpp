@@ -44,8 +44,9 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
   const std::string cfg_condition = cs.Choice("condition", {"sf", "ob57", "obd"}, "obd");
   const std::string cfg_route = cs.Choice("route", {"synthesis", "lyapunov"}, "synthesis");
   const std::string cfg_solver = cs.Choice("solver", {"barrier", "csdp"}, "barrier");
-  o.condition = ParseCondition(flags.condition.empty() ? cfg_condition : flags.condition);
-  o.route = ParseRoute(flags.route.empty() ? cfg_route : flags.route);
+  // (the config's words are checked by Choice; a flag's is named in the error)
+  o.condition = ParseCondition(flags.condition.empty() ? cfg_condition : flags.condition, "--condition");
+  o.route = ParseRoute(flags.route.empty() ? cfg_route : flags.route, "--route");
   o.scale = cs.Positive("scale", 1.0, false);
   if (flags.scale) {
     if (!std::isfinite(*flags.scale) || *flags.scale < 0) throw InputError("--scale: must be finite and >= 0");

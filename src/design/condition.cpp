@@ -13,11 +13,11 @@ std::string ConditionName(Condition c) {
   return "?";
 }
 
-Condition ParseCondition(const std::string& text) {
+Condition ParseCondition(const std::string& text, const std::string& what) {
   if (text == "sf") return Condition::kSf;
   if (text == "ob57") return Condition::kOb57;
   if (text == "obd") return Condition::kObd;
-  throw InputError("condition '" + text + "': expected sf, ob57 or obd");
+  throw InputError(what + ": expected sf, ob57 or obd, got '" + text + "'");
 }
 
 bool UsesObserver(Condition c) { return c != Condition::kSf; }

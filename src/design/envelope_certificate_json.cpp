@@ -1,24 +1,24 @@
 #include "fzlmi/design/envelope_certificate_json.hpp"
 
 #include "fzlmi/core/error.hpp"
-#include "io/json_eigen.hpp"
+#include "core/json_eigen.hpp"
 
 namespace fzlmi::design {
 
-using io::internal::json;
+using fzlmi::internal::json;
 
 namespace {
 
-json IntervalJson(const robot::Interval& iv) { return json::array({io::internal::Number(iv.lo), io::internal::Number(iv.hi)}); }
+json IntervalJson(const robot::Interval& iv) { return json::array({fzlmi::internal::Number(iv.lo), fzlmi::internal::Number(iv.hi)}); }
 
 robot::Interval GetInterval(const json& j, const std::string& key, const std::string& where) {
-  const Eigen::VectorXd v = io::internal::GetVector(j, key, where, 2);
+  const Eigen::VectorXd v = fzlmi::internal::GetVector(j, key, where, 2);
   if (!(v(0) <= v(1))) throw InputError(where + ": key '" + key + "': expected [lower, upper] with lower <= upper");
   return {v(0), v(1)};
 }
 
 json EnvelopeJson(const design::OperatingEnvelope& e) {
-  using io::internal::Vector;
+  using fzlmi::internal::Vector;
   const auto& p = e.parameters;
   json par = {{"variant", robot::ToString(p.variant)},
               {"m1", IntervalJson(p.m1)},
@@ -54,8 +54,8 @@ json EnvelopeJson(const design::OperatingEnvelope& e) {
 
 
 json FitJson(const design::TermFit& t) {
-  using io::internal::Number;
-  using io::internal::Vector;
+  using fzlmi::internal::Number;
+  using fzlmi::internal::Vector;
   json theta = json::array(), eps = json::array();
   for (const auto& th : t.theta) theta.push_back(Vector(th));
   for (const auto& e : t.eps)
@@ -84,7 +84,7 @@ json FitJson(const design::TermFit& t) {
 }
 
 design::TermFit FitFromJson(const json& j, const std::string& w, const std::string& term, int n) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   design::TermFit t;
   t.term = GetString(j, "term", w);
   if (t.term != term) throw InputError(w + ": key 'term': expected '" + term + "'");
@@ -124,7 +124,7 @@ design::TermFit FitFromJson(const json& j, const std::string& w, const std::stri
 }
 
 design::OperatingEnvelope EnvelopeFromJson(const json& j, const std::string& w) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   design::OperatingEnvelope e;
   e.n = GetInt(j, "joints", w);
   if (e.n != 2) throw InputError(w + ": key 'joints': only 2 is supported");
@@ -170,7 +170,7 @@ design::OperatingEnvelope EnvelopeFromJson(const json& j, const std::string& w) 
 }
 
 json ClaimJson(const design::EllipsoidClaim& c) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   return {{"P", Matrix(c.P)},
           {"alpha", Number(c.alpha)},
           {"beta_a", Number(c.beta_a)},
@@ -188,7 +188,7 @@ json ClaimJson(const design::EllipsoidClaim& c) {
 }
 
 design::EllipsoidClaim ClaimFromJson(const json& j, const std::string& w, int size, int n) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   design::EllipsoidClaim c;
   c.verified = GetBool(j, "verified", w);
   if (GetArray(j, "P", w).empty()) return c;  // no ellipsoid was found
@@ -211,7 +211,7 @@ design::EllipsoidClaim ClaimFromJson(const json& j, const std::string& w, int si
 }  // namespace
 
 std::string EnvelopeCertificateToJson(const design::EnvelopeCertificate& c) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   json j;
   j["kind"] = kEnvelopeCertificateKind;
   j["status"] = design::ToString(c.verdict);
@@ -289,7 +289,7 @@ bool IsEnvelopeCertificateJson(const std::string& text) {
 }
 
 design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text, const std::string& name) {
-  using namespace io::internal;
+  using namespace fzlmi::internal;
   json j;
   try {
     j = json::parse(text);

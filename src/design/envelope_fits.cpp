@@ -13,6 +13,7 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/envelope_certificate.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
+#include "core/number_text.hpp"
 #include "minimax_fit.hpp"
 #include "robot/two_link_terms.hpp"
 
@@ -244,12 +245,7 @@ std::string Worst(const std::vector<lmi::SolverStatus>& s) {
   return lmi::ToString(w);
 }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string Num(double v) { return fzlmi::internal::NumberText(v, 4); }
 
 // One term's theta to measure: its samples (with their points) and theta per joint.
 struct TermTheta {

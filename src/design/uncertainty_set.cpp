@@ -20,7 +20,7 @@ const char* ToString(UncertaintyMode m) {
 UncertaintyMode ParseUncertaintyMode(const std::string& text, const std::string& what) {
   if (text == "grid") return UncertaintyMode::kGrid;
   if (text == "vertex") return UncertaintyMode::kVertex;
-  throw InputError(what + " " + text + ": expected grid or vertex");
+  throw InputError(what + ": expected grid or vertex, got '" + text + "'");
 }
 
 Eigen::MatrixXd ScaledLambda(const UncertaintyPoint& p, double s) { return s * p.H * p.d.asDiagonal(); }

@@ -2,20 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_eigen.hpp"
+
 namespace fzlmi::sim {
 namespace {
 
-nlohmann::ordered_json Vec(const Eigen::VectorXd& v) {
-  nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
-  return a;
-}
-
-nlohmann::ordered_json Mat(const Eigen::MatrixXd& m) {
-  nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(Vec(m.row(i).transpose()));
-  return a;
-}
+// (core/json_eigen.hpp: one JSON form of numbers and matrices)
+nlohmann::ordered_json Vec(const Eigen::VectorXd& v) { return fzlmi::internal::Vector<nlohmann::ordered_json>(v); }
+nlohmann::ordered_json Mat(const Eigen::MatrixXd& m) { return fzlmi::internal::Matrix<nlohmann::ordered_json>(m); }
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "fzlmi/core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace fzlmi::sim {
 
@@ -25,11 +26,7 @@ const char* ToString(Termination t) {
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+std::string Num(double v) { return fzlmi::internal::NumberText(v); }
 
 }  // namespace
 

@@ -116,11 +116,11 @@ TEST(CertifyCli, BadInputsExitTwoAndWriteNothing) {
     std::string pattern, replacement, message;
   };
   const std::vector<Case> cases = {
-      {{"--condition", "ob55"}, "", "", "condition 'ob55'"},
+      {{"--condition", "ob55"}, "", "", "--condition: expected sf, ob57 or obd, got 'ob55'"},
       {{"--grid", "paper:9,3"}, "", "", "grid 'paper:9,3'"},
-      {{"--mode", "box"}, "", "", "--mode box"},
+      {{"--mode", "box"}, "", "", "--mode: expected grid or vertex, got 'box'"},
       {{"--scale", "-1"}, "", "", "--scale"},
-      {{"--route", "guess"}, "", "", "route 'guess'"},
+      {{"--route", "guess"}, "", "", "--route: expected synthesis or lyapunov, got 'guess'"},
       {{}, "  omega0: 10\\.0", "  omega0: -1", "certify.omega0"},
       {{}, "  q0: 25\\.46", "  q0: 25.46\n  typo_key: 1", "certify.typo_key"},
       {{}, "    eps0: \\[0\\.1, 0\\.1\\]", "    eps0: [0.1]", "uncertainty_set.approximation_error.eps0"},

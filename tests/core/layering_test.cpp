@@ -110,7 +110,7 @@ std::vector<std::string> CheckLayerOrder(const Layers& layers) {
 
 /// One violation per #include in `content` (the file `name` of `module`) that names a module
 /// `module` may not include: "fzlmi/x/..." always names module x; "x/..." does when x is a
-/// module of the table (src/'s private headers, e.g. "io/json_eigen.hpp").
+/// module of the table (src/'s private headers, e.g. "core/json_eigen.hpp").
 std::vector<std::string> CheckIncludes(const std::string& module, const std::string& name, const std::string& content,
                                        const Layers& layers) {
   static const std::regex kInclude(R"(^\s*#\s*include\s*["<]([^">]+)[">])");

@@ -33,7 +33,8 @@ TEST(CertificateStatus, ParseRejectsOtherWordsNamingTheKey) {
       ADD_FAILURE() << "took '" << text << "'";
     } catch (const InputError& e) {
       EXPECT_EQ(std::string(e.what()),
-                "certificate: key 'status' must be condition_holds, scaled_diagnostic or not_certified");
+                "certificate: key 'status': expected condition_holds, scaled_diagnostic or not_certified, got '" +
+                    std::string(text) + "'");
     }
   }
 }

@@ -72,7 +72,7 @@ TEST(CertifySetup, AWrittenOrFlaggedModeWins) {
     ReadCertifySetup(cfg.Root(), f);
     ADD_FAILURE() << "--mode simplex was taken";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--mode simplex: expected grid or vertex");
+    EXPECT_EQ(std::string(e.what()), "--mode: expected grid or vertex, got 'simplex'");
   }
 }
 

@@ -32,7 +32,7 @@ TEST(Condition, NamesParseBackAndOthersAreRefused) {
     ParseCondition("ob_envelope");
     ADD_FAILURE() << "an envelope condition is not a scaled-set one";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "condition 'ob_envelope': expected sf, ob57 or obd");
+    EXPECT_EQ(std::string(e.what()), "condition: expected sf, ob57 or obd, got 'ob_envelope'");
   }
   EXPECT_FALSE(UsesObserver(Condition::kSf));
   EXPECT_TRUE(UsesObserver(Condition::kOb57));

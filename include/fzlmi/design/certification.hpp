@@ -29,7 +29,8 @@ namespace fzlmi::design {
 
 enum class Route { kSynthesis, kLyapunov };
 const char* ToString(Route r);
-Route ParseRoute(const std::string& text);  ///< "synthesis" | "lyapunov"; InputError otherwise
+/// "synthesis" | "lyapunov"; otherwise InputError "WHAT: expected synthesis or lyapunov, got 'TEXT'".
+Route ParseRoute(const std::string& text, const std::string& what = "route");
 
 struct CertifyOptions {
   Condition condition = Condition::kObd;

@@ -33,7 +33,7 @@ enum class Condition { kSf, kOb57, kObd };
 /// "sf", "ob57", "obd".
 std::string ConditionName(Condition c);
 /// Parses "sf", "ob57", "obd"; InputError otherwise.
-Condition ParseCondition(const std::string& text);
+Condition ParseCondition(const std::string& text, const std::string& what = "condition");
 /// True for the observer-based conditions (variables P and P0).
 bool UsesObserver(Condition c);
 /// Size of one point's block: 3n (sf) or 4n.

@@ -4,17 +4,38 @@
 // is written as null and read back as an error naming the key.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace fzlmi::io::internal {
+namespace fzlmi::internal {
 
 using json = nlohmann::json;
 
-/// A finite number, or null when it is not finite (JSON has no inf or NaN).
-json Number(double v);
-json Matrix(const Eigen::MatrixXd& m);
-json Vector(const Eigen::VectorXd& v);
+/// A finite number, or null when it is not finite (JSON has no inf or NaN). `Json` is
+/// nlohmann::json or nlohmann::ordered_json (reports that keep their keys in writing order).
+template <class Json = json>
+Json Number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+/// A list of numbers (non-finite entries null).
+template <class Json = json>
+Json Vector(const Eigen::VectorXd& v) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Number<Json>(v(i)));
+  return a;
+}
+/// A list of rows (non-finite entries null).
+template <class Json = json>
+Json Matrix(const Eigen::MatrixXd& m) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    Json r = Json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) r.push_back(Number<Json>(m(i, k)));
+    a.push_back(std::move(r));
+  }
+  return a;
+}
 
 /// Checked reads: `where` names the document and key path in errors
 /// ("certificate.json: key 'invariant.P': expected a list of rows").
@@ -31,4 +52,4 @@ Eigen::VectorXd GetVector(const json& j, const std::string& key, const std::stri
 const json& GetObject(const json& j, const std::string& key, const std::string& where);
 const json& GetArray(const json& j, const std::string& key, const std::string& where);
 
-}  // namespace fzlmi::io::internal
+}  // namespace fzlmi::internal

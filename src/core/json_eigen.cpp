@@ -1,11 +1,11 @@
-#include "io/json_eigen.hpp"
+#include "core/json_eigen.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include "fzlmi/core/error.hpp"
 
-namespace fzlmi::io::internal {
+namespace fzlmi::internal {
 
 namespace {
 
@@ -21,24 +21,6 @@ const json& At(const json& j, const std::string& key, const std::string& where) 
 }
 
 }  // namespace
-
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json Matrix(const Eigen::MatrixXd& m) {
-  json a = json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    json r = json::array();
-    for (int k = 0; k < m.cols(); ++k) r.push_back(Number(m(i, k)));
-    a.push_back(std::move(r));
-  }
-  return a;
-}
-
-json Vector(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(Number(v(i)));
-  return a;
-}
 
 double GetNumber(const json& j, const std::string& key, const std::string& where) {
   const json& v = At(j, key, where);
@@ -121,4 +103,4 @@ const json& GetArray(const json& j, const std::string& key, const std::string& w
   return v;
 }
 
-}  // namespace fzlmi::io::internal
+}  // namespace fzlmi::internal
