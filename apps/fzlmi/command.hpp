@@ -84,6 +84,40 @@ inline CLI::Validator Integer(long long lo, long long hi) {
       want);
 }
 
+/// A flag that names one of `words`, bound to an enum: a CLI11 transformer that replaces the
+/// word by the enum's value (so the option can be `add_option("--schur", options.schur)`), and
+/// refuses any other text with "expected a, b or c, got 'text'" (CLI11 prefixes the flag).
+template <class Enum>
+CLI::Validator Choice(std::vector<std::pair<std::string, Enum>> words) {
+  std::string want;
+  for (std::size_t k = 0; k < words.size(); ++k)
+    want += (k == 0 ? "" : k + 1 == words.size() ? " or " : ", ") + words[k].first;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        for (const auto& [word, value] : words)
+          if (text == word) {
+            text = std::to_string(static_cast<long long>(value));
+            return std::string();
+          }
+        return "expected " + want + ", got " + internal::Quoted(text);
+      },
+      want);
+}
+
+/// A flag that must be one of `words` (kept as text, for the library to read).
+inline CLI::Validator OneOf(std::vector<std::string> words) {
+  std::string want;
+  for (std::size_t k = 0; k < words.size(); ++k)
+    want += (k == 0 ? "" : k + 1 == words.size() ? " or " : ", ") + words[k];
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        for (const auto& w : words)
+          if (text == w) return std::string();
+        return "expected " + want + ", got " + internal::Quoted(text);
+      },
+      want);
+}
+
 /// True when standard error is a terminal (progress bars are shown only then).
 bool StderrIsTerminal();
 
