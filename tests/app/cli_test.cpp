@@ -50,7 +50,7 @@ TEST(Cli, NumericFlagsSayWhatTheyExpected) {
       {{"certify", "c.yaml", "--scale", "nan"}, "--scale: expected a finite number >= 0, got 'nan'"},
       {{"design", "c.yaml", "--seed", "4294967296"}, "--seed: expected an integer in [0, 4294967295], got '4294967296'"},
       {{"sdp", "solve", "f.dat-s", "--gap-tol", "2"}, "--gap-tol: expected a finite number in (0, 1], got '2'"},
-      {{"sdp", "solve", "f.dat-s", "--threads", "x"}, "--threads: expected an integer in [0, 1024], got 'x'"},
+      {{"sdp", "solve", "f.dat-s", "--threads", "x"}, "--threads: expected an integer in [0, 256], got 'x'"},
       {{"sdp", "export", "--family", "sf", "--grid", "S", "--kp", "-5"}, "--kp: expected a finite number > 0, got '-5'"},
   };
   for (const auto& c : cases) {

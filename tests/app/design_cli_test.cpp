@@ -140,8 +140,9 @@ TEST(DesignCli, BadInputsExitTwoWithOneLineAndNoOutput) {
   };
   const std::vector<Case> cases = {
       {{"--budget", "0"}, "", "", "--budget"},
-      {{"--objective", "speed"}, "", "", "objective 'speed'"},
+      {{"--objective", "speed"}, "", "", "--objective: expected scale_margin, margin or bound, got 'speed'"},
       {{"--seed", "-3"}, "", "", "--seed"},
+      {{"--scale", "0"}, "", "", "--scale / certify.scale: design needs a factor > 0, got 0"},
       {{}, "  objective: scale_margin", "  objective: speed", "design.objective"},
       {{}, "  budget: 60 ", "  budget: 0 ", "design.budget"},
       {{}, "    kp: \\[\\[1\\.0, 400\\.0\\], \\[1\\.0, 400\\.0\\]\\]", "    kp: [[1.0, 400.0], [500.0, 400.0]]",
