@@ -119,12 +119,15 @@ std::function<int()> SetupCertify(CLI::App& parent) {
   auto flags = std::make_shared<CertifyFlags>();
   CLI::App* c = parent.add_subcommand("certify", "Certify a configuration: the LMI condition over its uncertainty set");
   c->add_option("config", flags->config, "Configuration file (YAML)")->required();
-  c->add_option("--condition", flags->condition, "ob_envelope | sf_envelope (the real loop over the config's envelope) | sf | ob57 | obd (scaled-set diagnostics) (default: certify.condition, else ob_envelope when the config has an envelope, else obd)");
-  c->add_option("--mode", flags->mode, "grid | vertex (default: uncertainty_set.mode)");
+  c->add_option("--condition", flags->condition, "ob_envelope | sf_envelope (the real loop over the config's envelope) | sf | ob57 | obd (scaled-set diagnostics) (default: certify.condition, else ob_envelope when the config has an envelope, else obd)")
+      ->check(OneOf({"ob_envelope", "sf_envelope", "sf", "ob57", "obd"}));
+  c->add_option("--mode", flags->mode, "grid | vertex (default: uncertainty_set.mode)")->check(OneOf({"grid", "vertex"}));
   c->add_option("--grid", flags->grid, "A SPEC grid instead of the config's set: paper:ND,NE,NDD, halton:n,N, S, M, L, XL");
   c->add_option("--scale", flags->scale, "Factor on the uncertainty set (default: certify.scale, else 1)")->check(Number(0.0));
-  c->add_option("--route", flags->route, "synthesis (LMI core) | lyapunov (P, P0 of (13)/(44))");
-  c->add_option("--solver", flags->solver, "SDP solver for the synthesis route: barrier | csdp (default: certify.solver, else barrier)");
+  c->add_option("--route", flags->route, "synthesis (LMI core) | lyapunov (P, P0 of (13)/(44))")
+      ->check(OneOf({"synthesis", "lyapunov"}));
+  c->add_option("--solver", flags->solver, "SDP solver for the synthesis route: barrier | csdp (default: certify.solver, else barrier)")
+      ->check(OneOf({"barrier", "csdp"}));
   c->add_option("--out", flags->out, "Output folder (certificate.json, report.md, plots)");
   c->add_flag("--no-plots", flags->no_plots, "Do not write the PNG plots");
   c->add_flag("--no-margins", flags->no_margins, "Envelope conditions: skip the physical-margin bisections");

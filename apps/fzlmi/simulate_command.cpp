@@ -12,6 +12,7 @@
 #include "fzlmi/core/staged_output.hpp"
 #include "fzlmi/io/config.hpp"
 #include "fzlmi/io/plot.hpp"
+#include "fzlmi/io/run_plots.hpp"
 #include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/metrics.hpp"
 #include "fzlmi/sim/run_report.hpp"
@@ -22,7 +23,11 @@ namespace {
 
 struct SimulateFlags {
   std::string config;
-  std::string reference, uncertainty, mode, integrator;
+  // Set only when the flag is given (the config's value stands otherwise).
+  std::optional<sim::Reference::Kind> reference;
+  std::optional<robot::UncertaintySelection> uncertainty;
+  std::optional<sim::ControlMode> mode;
+  std::optional<sim::IntegratorKind> integrator;
   std::optional<double> t_end, dt;
   std::string out = "simulate-out";
   bool no_plots = false;
@@ -52,84 +57,14 @@ class Progress final : public sim::SampleObserver<2> {
   bool shown_ = false;
 };
 
-io::PlotSeries Series(const sim::TrajectoryRecorder<2>& rec, const std::string& col, const std::string& label,
-                      int color, bool dashed = false) {
-  io::PlotSeries s;
-  s.label = label;
-  s.x = rec.Column("t");
-  s.y = rec.Column(col);
-  s.color = color;
-  s.dashed = dashed;
-  return s;
-}
-
-io::PlotPanel Panel(const std::string& title, const std::string& ylabel) {
-  io::PlotPanel p;
-  p.title = title;
-  p.xlabel = "time t (s)";
-  p.ylabel = ylabel;
-  p.legend = "outside right top";  // never over the curves
-  return p;
-}
-
-void WritePlots(const sim::TrajectoryRecorder<2>& rec, const std::string& what, StagedOutput* out) {
-  {  // Figs. 3a/4/5a/6: joint positions against the reference.
-    io::PlotFigure f;
-    f.title = "Joint positions: " + what;
-    for (int i = 1; i <= 2; ++i) {
-      io::PlotPanel p = Panel("Joint " + std::to_string(i) + ": position and reference", "q_" + std::to_string(i) + " (rad)");
-      p.series.push_back(Series(rec, "q_" + std::to_string(i), "q_" + std::to_string(i), 0));
-      p.series.push_back(Series(rec, "q_r_" + std::to_string(i), "q_{r," + std::to_string(i) + "}", 1, true));
-      f.panels.push_back(p);
-    }
-    io::WritePng(f, out->Stage("positions.png"));
-  }
-  {  // Figs. 3b/5b: real against estimated velocities.
-    io::PlotFigure f;
-    f.title = "Observer performance: " + what;
-    for (int i = 1; i <= 2; ++i) {
-      io::PlotPanel p = Panel("Joint " + std::to_string(i) + ": real and estimated velocity",
-                              "velocity (rad/s)");
-      p.series.push_back(Series(rec, "qd_" + std::to_string(i), "real", 0));
-      p.series.push_back(Series(rec, "qd_hat_" + std::to_string(i), "estimated", 1, true));
-      f.panels.push_back(p);
-    }
-    io::WritePng(f, out->Stage("velocities.png"));
-  }
-  {  // Control torques.
-    io::PlotFigure f;
-    f.title = "Control torques: " + what;
-    io::PlotPanel p = Panel("Joint torques", "torque u_i (N m)");
-    p.series.push_back(Series(rec, "u_1", "u_1", 0));
-    p.series.push_back(Series(rec, "u_2", "u_2", 1));
-    f.panels.push_back(p);
-    io::WritePng(f, out->Stage("torques.png"));
-  }
-  {  // Norms of the adaptive parameters.
-    io::PlotFigure f;
-    f.title = "Adaptive parameters: " + what;
-    io::PlotPanel p = Panel("Frobenius norms of the parameter matrices", "norm (-)");
-    p.series.push_back(Series(rec, "norm_theta_f", "|{/Symbol Q}_f|", 0));
-    p.series.push_back(Series(rec, "norm_theta_g", "|{/Symbol Q}_g|", 1));
-    f.panels.push_back(p);
-    io::PlotPanel g = Panel("Fuzzy estimates of g_{11}, g_{22} (kept in [g_{m,i}, g_{M,i}])", "g-hat_{ii} (1/(kg m^2))");
-    g.series.push_back(Series(rec, "g_hat_1", "g-hat_{11}", 0));
-    g.series.push_back(Series(rec, "g_hat_2", "g-hat_{22}", 1));
-    f.panels.push_back(g);
-    io::WritePng(f, out->Stage("parameters.png"));
-  }
-}
-
 int RunSimulate(const SimulateFlags& flags) {
   const io::Config config = io::Config::Load(flags.config);
   sim::Scenario sc = io::ReadScenario(config);
   auto& s = sc.simulation;
-  if (!flags.reference.empty())
-    s.reference.kind = flags.reference == "tracking" ? sim::Reference::Kind::kTracking : sim::Reference::Kind::kRegulation;
-  if (!flags.uncertainty.empty()) robot::ParseUncertainty(flags.uncertainty, &s.uncertainty);
-  if (!flags.mode.empty()) s.mode = flags.mode == "state" ? sim::ControlMode::kState : sim::ControlMode::kObserver;
-  if (!flags.integrator.empty())
-    s.options.integrator = flags.integrator == "dopri5" ? sim::IntegratorKind::kDopri5 : sim::IntegratorKind::kRk4;
+  if (flags.reference) s.reference.kind = *flags.reference;
+  if (flags.uncertainty) s.uncertainty = *flags.uncertainty;
+  if (flags.mode) s.mode = *flags.mode;
+  if (flags.integrator) s.options.integrator = *flags.integrator;
   if (flags.t_end) s.options.t_end = *flags.t_end;
   if (flags.dt) s.options.dt = *flags.dt;
   std::string why, field;
@@ -169,7 +104,7 @@ int RunSimulate(const SimulateFlags& flags) {
                        built.arm->name();
     for (char& ch : what)
       if (ch == '_') ch = ' ';  // gnuplot's enhanced text would read '_' as a subscript
-    WritePlots(recorder, what, &out);
+    io::WriteRunPlots(recorder, what, [&](const std::string& name) { return out.Stage(name); });
   }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out.WriteText("summary.json", sim::RunSummaryJson(sc, *built.loop, summary, metrics, flags.config));
@@ -198,22 +133,42 @@ std::function<int()> SetupSimulate(CLI::App& parent) {
   CLI::App* cmd = parent.add_subcommand(
       "simulate", "Simulate the closed loop (robot, observer, fuzzy adaptive controller) of a config file");
   cmd->add_option("CONFIG", flags->config, "YAML config (e.g. data/two_link_paper.yaml)")->required();
-  cmd->add_option("--reference", flags->reference, "regulation | tracking (overrides simulation.reference)")
-      ->check(CLI::IsMember({"regulation", "tracking"}));
-  cmd->add_option("--uncertainty", flags->uncertainty, "none | tau_d | tau_c | both (overrides simulation.uncertainty)")
-      ->check(CLI::IsMember({"none", "tau_d", "tau_c", "both"}));
-  cmd->add_option("--mode", flags->mode, "observer (37) | state (9) (overrides simulation.mode)")
-      ->check(CLI::IsMember({"observer", "state"}));
+  // Enum flags: a CLI11 transformer turns the word into the value (Choice, command.hpp); the
+  // optional is set after parsing, only when the flag was given.
+  auto reference = std::make_shared<sim::Reference::Kind>();
+  auto uncertainty = std::make_shared<robot::UncertaintySelection>();
+  auto mode = std::make_shared<sim::ControlMode>();
+  auto integrator = std::make_shared<sim::IntegratorKind>();
+  CLI::Option* reference_flag =
+      cmd->add_option("--reference", *reference, "regulation | tracking (overrides simulation.reference)")
+          ->transform(Choice<sim::Reference::Kind>(
+              {{"regulation", sim::Reference::Kind::kRegulation}, {"tracking", sim::Reference::Kind::kTracking}}));
+  CLI::Option* uncertainty_flag =
+      cmd->add_option("--uncertainty", *uncertainty, "none | tau_d | tau_c | both (overrides simulation.uncertainty)")
+          ->transform(Choice<robot::UncertaintySelection>({{"none", robot::UncertaintySelection::kNone},
+                                                           {"tau_d", robot::UncertaintySelection::kTauD},
+                                                           {"tau_c", robot::UncertaintySelection::kTauC},
+                                                           {"both", robot::UncertaintySelection::kBoth}}));
+  CLI::Option* mode_flag =
+      cmd->add_option("--mode", *mode, "observer (37) | state (9) (overrides simulation.mode)")
+          ->transform(Choice<sim::ControlMode>({{"observer", sim::ControlMode::kObserver}, {"state", sim::ControlMode::kState}}));
   cmd->add_option("--t-end", flags->t_end, "final time in s (overrides simulation.t_end)")
       ->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
   cmd->add_option("--dt", flags->dt, "RK4 step / dopri5 first step in s (overrides simulation.dt)")
       ->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
-  cmd->add_option("--integrator", flags->integrator, "rk4 | dopri5 (overrides simulation.integrator)")
-      ->check(CLI::IsMember({"rk4", "dopri5"}));
+  CLI::Option* integrator_flag =
+      cmd->add_option("--integrator", *integrator, "rk4 | dopri5 (overrides simulation.integrator)")
+          ->transform(Choice<sim::IntegratorKind>({{"rk4", sim::IntegratorKind::kRk4}, {"dopri5", sim::IntegratorKind::kDopri5}}));
   cmd->add_option("--out", flags->out, "output folder (default simulate-out)");
   cmd->add_flag("--no-plots", flags->no_plots, "write no PNG plots");
   cmd->add_flag("--quiet", flags->quiet, "print nothing on success");
-  return [flags] { return RunSimulate(*flags); };
+  return [=] {
+    if (reference_flag->count()) flags->reference = *reference;
+    if (uncertainty_flag->count()) flags->uncertainty = *uncertainty;
+    if (mode_flag->count()) flags->mode = *mode;
+    if (integrator_flag->count()) flags->integrator = *integrator;
+    return RunSimulate(*flags);
+  };
 }
 
 RegisterCommand reg("simulate", SetupSimulate);

@@ -45,7 +45,7 @@ struct VerifyFlags {
   std::optional<long long> runs, seed;
   std::optional<int> jobs;
   std::optional<double> t_end, dt;
-  std::string bounds;
+  std::optional<certify::BoundForms> bounds;  ///< --bounds (scaled-set certificates)
   std::string out = "verify-out";
   bool no_plots = false;
   bool quiet = false;
@@ -114,26 +114,11 @@ std::string Joined(const std::vector<std::string>& items) {
 /// fields; the values are range-checked by the flags' validators).
 template <typename Settings>
 void ApplyCampaignFlags(const VerifyFlags& f, Settings* settings) {
-  if (f.runs) {
-    if (*f.runs < 1 || *f.runs > 100000000) throw InputError("--runs: must be in [1, 1e8]");
-    settings->runs = static_cast<int>(*f.runs);
-  }
-  if (f.seed) {
-    if (*f.seed < 0) throw InputError("--seed: must be >= 0");
-    settings->seed = static_cast<std::uint64_t>(*f.seed);
-  }
-  if (f.jobs) {
-    if (*f.jobs < 0) throw InputError("--jobs: must be >= 0 (0: every hardware thread)");
-    settings->jobs = *f.jobs;
-  }
-  if (f.t_end) {
-    if (!(*f.t_end > 0.0) || !std::isfinite(*f.t_end)) throw InputError("--t-end: must be a positive number of seconds");
-    settings->t_end = *f.t_end;
-  }
-  if (f.dt) {
-    if (!(*f.dt > 0.0) || !std::isfinite(*f.dt)) throw InputError("--dt: must be a positive number of seconds");
-    settings->dt = *f.dt;
-  }
+  if (f.runs) settings->runs = static_cast<int>(*f.runs);
+  if (f.seed) settings->seed = static_cast<std::uint64_t>(*f.seed);
+  if (f.jobs) settings->jobs = *f.jobs;
+  if (f.t_end) settings->t_end = *f.t_end;
+  if (f.dt) settings->dt = *f.dt;
 }
 
 int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certificate_given,
@@ -141,7 +126,7 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
   if (f.diagnostic)
     throw InputError("--diagnostic: applies to scaled-set certificates (sf, ob57, obd) only; an envelope certificate "
                      "is checked on the real loop");
-  if (!f.bounds.empty())
+  if (f.bounds)
     throw InputError("--bounds: applies to scaled-set certificates only; an envelope certificate's bounds are its own");
   // The config first (strictly), so that a bad key is named whatever else is wrong.
   design::EnvelopeCertificate claimed;
@@ -215,13 +200,8 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
     std::cerr << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n";
   }
   if (!f.quiet) {
-    std::cout << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n";
-    for (int k = 0; k < certify::kEnvelopeCheckCount; ++k) {
-      const auto& w = result.worst[static_cast<size_t>(k)];
-      if (!w.checked()) continue;
-      std::cout << "  " << certify::ToString(certify::EnvelopeCheckFromIndex(k)) << ": worst ratio " << w.ratio << " (run "
-                << w.run << ", t = " << w.time << " s)" << (w.violations ? ", VIOLATED" : "") << "\n";
-    }
+    std::cout << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n"
+              << certify::EnvelopeVerifyWorstLines(result);
     std::cout << "  outputs: " << f.out << "/verify.json, report.md\n";
   }
   return result.violated() ? kExitNegative : kExitOk;
@@ -268,7 +248,7 @@ int RunVerify(const VerifyFlags& f) {
     verify_cfg.RejectUnknownKeys();
   }
   ApplyCampaignFlags(f, &settings);
-  if (!f.bounds.empty()) settings.bounds = f.bounds == "printed" ? certify::BoundForms::kPrinted : certify::BoundForms::kCorrected;
+  if (f.bounds) settings.bounds = *f.bounds;
   if (!f.diagnostic) {
     if (certificate_given) certify::ReadCertificateJson(text, f.input);  // a malformed file is bad input first
     std::cerr << "fzlmi verify: " << f.input << ": a scaled-set " << (certificate_given ? "certificate" : "config")
@@ -319,19 +299,8 @@ int RunVerify(const VerifyFlags& f) {
   out.Commit();
 
   if (!f.quiet) {
-    std::cout << "fzlmi verify --diagnostic (a scaled plant, not the real robot): " << (result.violated() ? "VIOLATED" : "passed") << ": " << result.violating_runs
-              << " of " << result.runs << " runs violated a certified bound";
-    if (result.incomplete_runs) std::cout << ", " << result.incomplete_runs << " did not reach t_end";
-    if (result.runs_outside_set)
-      std::cout << "; " << result.runs_outside_set << " runs left the certified set (" << result.violating_runs_outside_set
-                << " of them violating)";
-    std::cout << " (seed " << result.seed << ", " << certify::ToString(settings.bounds) << " bounds)\n";
-    for (int k = 0; k < certify::kCheckCount; ++k) {
-      const auto& w = result.worst[static_cast<size_t>(k)];
-      if (!w.checked()) continue;
-      std::cout << "  " << certify::ToString(certify::CheckFromIndex(k)) << ": worst ratio " << w.ratio << " (run "
-                << w.run << ", t = " << w.time << " s)\n";
-    }
+    std::cout << "fzlmi verify --diagnostic (a scaled plant, not the real robot): "
+              << certify::VerifyBriefReport(verifier, result);
     std::cout << "  outputs: " << f.out << "/verify.json, report.md\n";
   }
   return result.violated() ? kExitNegative : kExitOk;
@@ -349,15 +318,21 @@ std::function<int()> SetupVerify(CLI::App& parent) {
   cmd->add_option("--jobs", flags->jobs, "worker threads (default 0: every hardware thread)")->check(Integer(0, 1024));
   cmd->add_option("--t-end", flags->t_end, "simulated time per run (s; default verify.t_end, else simulation.t_end)")->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
   cmd->add_option("--dt", flags->dt, "integration step (s; default verify.dt, else simulation.dt)")->check(Number(0.0, std::numeric_limits<double>::infinity(), true));
-  cmd->add_option("--bounds", flags->bounds, "scaled-set certificates (--diagnostic): which bounds to check, corrected (default) or printed")
-      ->check(CLI::IsMember({"corrected", "printed"}));
+  auto bounds = std::make_shared<certify::BoundForms>(certify::BoundForms::kCorrected);
+  CLI::Option* bounds_flag =
+      cmd->add_option("--bounds", *bounds, "scaled-set certificates (--diagnostic): which bounds to check, corrected (default) or printed")
+          ->transform(Choice<certify::BoundForms>(
+              {{"corrected", certify::BoundForms::kCorrected}, {"printed", certify::BoundForms::kPrinted}}));
   cmd->add_option("--out", flags->out, "output folder (default verify-out)");
   cmd->add_flag("--no-plots", flags->no_plots, "do not write PNG plots (no gnuplot needed)");
   cmd->add_flag("--quiet", flags->quiet, "no progress bar and no summary on standard output");
   cmd->add_flag("--diagnostic", flags->diagnostic,
                 "run the campaign of a scaled-set certificate (sf, ob57, obd): a diagnostic of a scaled plant, not a "
                 "check of the real robot");
-  return [flags] { return RunVerify(*flags); };
+  return [flags, bounds, bounds_flag] {
+    if (bounds_flag->count() > 0) flags->bounds = *bounds;
+    return RunVerify(*flags);
+  };
 }
 
 RegisterCommand reg("verify", SetupVerify);

@@ -143,6 +143,17 @@ std::string EnvelopeVerifySummary(const EnvelopeVerifier& v, const EnvelopeCampa
   return os.str();
 }
 
+std::string EnvelopeVerifyWorstLines(const EnvelopeCampaignResult& r) {
+  std::ostringstream os;
+  for (int k = 0; k < kEnvelopeCheckCount; ++k) {
+    const auto& w = r.worst[static_cast<size_t>(k)];
+    if (!w.checked()) continue;
+    os << "  " << ToString(EnvelopeCheckFromIndex(k)) << ": worst ratio " << w.ratio << " (run " << w.run
+       << ", t = " << w.time << " s)" << (w.violations ? ", VIOLATED" : "") << "\n";
+  }
+  return os.str();
+}
+
 std::string EnvelopeVerifyJson(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r,
                                const EnvelopeReportInputs& in) {
   const EnvelopeClaims& c = v.claims();

@@ -84,6 +84,24 @@ int ReportedRun(const CampaignResult& r) {
   return r.runs > 0 ? 0 : -1;
 }
 
+std::string VerifyBriefReport(const Verifier& v, const CampaignResult& r) {
+  std::ostringstream os;
+  os << (r.violated() ? "VIOLATED" : "passed") << ": " << r.violating_runs << " of " << r.runs
+     << " runs violated a certified bound";
+  if (r.incomplete_runs) os << ", " << r.incomplete_runs << " did not reach t_end";
+  if (r.runs_outside_set)
+    os << "; " << r.runs_outside_set << " runs left the certified set (" << r.violating_runs_outside_set
+       << " of them violating)";
+  os << " (seed " << r.seed << ", " << ToString(v.settings().bounds) << " bounds)\n";
+  for (int k = 0; k < kCheckCount; ++k) {
+    const auto& w = r.worst[static_cast<size_t>(k)];
+    if (!w.checked()) continue;
+    os << "  " << ToString(CheckFromIndex(k)) << ": worst ratio " << w.ratio << " (run " << w.run << ", t = " << w.time
+       << " s)\n";
+  }
+  return os.str();
+}
+
 std::string VerifyJson(const Verifier& v, const CampaignResult& r, const ReportInputs& in) {
   const CertifiedClaims& c = v.claims();
   const CertificateView& cert = v.certificate();

@@ -47,6 +47,10 @@ void WriteEnvelopeVerifyOutputs(const EnvelopeVerifier& v, const EnvelopeCampaig
 /// The one-paragraph summary `fzlmi verify` prints (also the report's verdict line).
 std::string EnvelopeVerifySummary(const EnvelopeVerifier& v, const EnvelopeCampaignResult& r);
 
+/// One indented line per checked claim or premise: its worst ratio, run and time, and
+/// VIOLATED when some sample violated it (what `fzlmi verify` prints under the summary).
+std::string EnvelopeVerifyWorstLines(const EnvelopeCampaignResult& r);
+
 }  // namespace fzlmi::certify
 
 FZLMI_PUBLIC_END

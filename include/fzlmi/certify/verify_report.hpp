@@ -40,6 +40,11 @@ int ReportedRun(const CampaignResult& r);
 /// controller gains and Q, and the simulation section replaced.
 std::string ReplayConfigYaml(const Verifier& v, int index, const std::string& config_file);
 
+/// What `fzlmi verify --diagnostic` prints after its name: the verdict line (runs violating a certified
+/// bound, incomplete runs, runs outside the certified set, seed, bound forms), then one
+/// indented line per checked quantity with its worst ratio, run and time.
+std::string VerifyBriefReport(const Verifier& v, const CampaignResult& r);
+
 /// Writes every output into `out` (staged; the caller commits). Replays the reported run
 /// and the run with the worst dV/dt ratio to get their time series.
 void WriteVerifyOutputs(const Verifier& v, const CampaignResult& r, const ReportInputs& in, StagedOutput* out);
