@@ -62,5 +62,32 @@ TEST(Cli, NumericFlagsSayWhatTheyExpected) {
   }
 }
 
+
+// A word flag says which words it takes and what it got, whether it is bound to an enum (the
+// Choice transformer) or kept as text (OneOf); the words are the ones the help lists.
+TEST(Cli, WordFlagsSayWhichWordsTheyTake) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"simulate", "c.yaml", "--integrator", "euler"}, "--integrator: expected rk4 or dopri5, got 'euler'"},
+      {{"simulate", "c.yaml", "--uncertainty", "tau"}, "--uncertainty: expected none, tau_d, tau_c or both, got 'tau'"},
+      {{"simulate", "c.yaml", "--reference", ""}, "--reference: expected regulation or tracking, got ''"},
+      {{"sdp", "solve", "f.dat-s", "--schur", "1"}, "--schur: expected auto, dense or sparse, got '1'"},
+      {{"sdp", "solve", "f.dat-s", "--coefficients", "Dense"}, "--coefficients: expected auto, dense or sparse, got 'Dense'"},
+      {{"verify", "c.json", "--bounds", "0"}, "--bounds: expected corrected or printed, got '0'"},
+      {{"certify", "c.yaml", "--solver", "mosek"}, "--solver: expected barrier or csdp, got 'mosek'"},
+      {{"design", "c.yaml", "--objective", "fast"}, "--objective: expected scale_margin, margin or bound, got 'fast'"},
+      {{"sdp", "export", "--family", "ob", "--grid", "S", "-o", "x"}, "--family: expected sf, ob57 or obd, got 'ob'"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = RunCli(c.args);
+    EXPECT_EQ(r.status, 2) << c.message << ": " << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace fzlmi::testing

@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::internal {
@@ -12,14 +13,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing::InputErrorOf(f, "(no error)"); }
 
 TEST(JsonEigen, NonFiniteNumbersAreNullAndMatricesAreListsOfRows) {
   EXPECT_EQ(Number(1.5).dump(), "1.5");

@@ -5,6 +5,7 @@
 
 #include <regex>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/envelope_config.hpp"
 #include "fzlmi/io/config.hpp"
@@ -36,14 +37,7 @@ OperatingEnvelope Read(const std::string& text) {
   return ReadOperatingEnvelope(c.Root()["envelope"], robot::TwoLinkArmOptions());
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::string& text) { return testing::InputErrorOf([&] { Read(text); }); }
 
 TEST(EnvelopeConfig, ReadsEveryValue) {
   const OperatingEnvelope e = Read(kEnvelope);

@@ -2,19 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 
 namespace fzlmi::io {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing::InputErrorOf(f); }
 
 TEST(Config, ReadsTypedValues) {
   const Config c = Config::Parse("a: 1.5\nb: [1, 2, 3]\nm: [[1, 2], [3, 4]]\ns: rk4\nsub:\n  k: 3\n", "t.yaml");

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
 
@@ -33,14 +34,7 @@ ControllerConfig Read(const std::string& text) {
 }
 
 // The message of the InputError that reading `text` throws ("" if none).
-std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::string& text) { return testing::InputErrorOf([&] { Read(text); }); }
 
 TEST(ControllerConfig, ANumberIsEveryJointsBound) {
   const ControllerConfig c = Read(Section("  g_m: 0.5\n  g_M: 2.5\n"));

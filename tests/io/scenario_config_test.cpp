@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/io/config.hpp"
 #include "support/files.hpp"
@@ -29,14 +30,7 @@ std::string Paper(const std::vector<std::pair<std::string, std::string>>& edits 
 
 Scenario Read(const std::string& text) { return io::ReadScenario(io::Config::Parse(text, "sc.yaml")); }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string ErrorOf(const std::string& text) { return testing::InputErrorOf([&] { Read(text); }); }
 
 const std::pair<std::string, std::string> kPerJointLower{"  g_m: 0.5\n", "  g_m: [0.5, 1.0]\n"};
 const std::pair<std::string, std::string> kPerJointUpper{"  g_M: 2.5\n", "  g_M: [1.0, 2.0]\n"};

@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "support/errors.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/lmi/random_sdp.hpp"
 
@@ -44,14 +45,7 @@ void ExpectSameProblem(const SdpProblem& a, const SdpProblem& b) {
   }
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseSdpa(text, "bad.dat-s");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string ErrorOf(const std::string& text) { return testing::InputErrorOf([&] { ParseSdpa(text, "bad.dat-s"); }, "(no error)"); }
 
 // The example of the SDPA manual (sparse format), with its title and "= name" comments.
 constexpr const char* kManualExample = R"("Example 1: mDim = 3, nBLOCK = 1, {2}"
