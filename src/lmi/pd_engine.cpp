@@ -334,13 +334,13 @@ void PdEngine::Measure() {
     for (int i = 0; i < m; ++i) AY_[i] += vec_partial_[std::size_t(k) * m + i];
   }
   r_ = L.c - AY_;
-  pres_ = std::sqrt(tot[0]) / (1.0 + L.f0_norm);
-  dres_ = r_.norm() / (1.0 + L.c_norm);
-  pobj_ = L.c.dot(x);
-  dobj_ = tot[1];
-  zy_ = tot[2];
-  ray_res_ = std::sqrt(tot[3]);
-  ay_norm_ = AY_.norm();
+  meas_.pres = std::sqrt(tot[0]) / (1.0 + L.f0_norm);
+  meas_.dres = r_.norm() / (1.0 + L.c_norm);
+  meas_.pobj = L.c.dot(x);
+  meas_.dobj = tot[1];
+  meas_.zy = tot[2];
+  meas_.ray_res = std::sqrt(tot[3]);
+  meas_.ay_norm = AY_.norm();
 }
 
 // Cholesky factors of Z (and Y), Z^-1, and the Schur complement into schur_.
@@ -596,14 +596,57 @@ void PdEngine::DirectionDots(double* dzy, double* zdy, double* dzdy) {
   }
 }
 
-PdOutcome PdEngine::RunPrimalDual() {
-  PdOutcome out;
-  out.sparse = schur_.sparse();
-  // Infeasible start x = 0, Z = eta I, Y = xi I, sized from the scaled data (in the
-  // spirit of Toh-Todd-Tutuncu's SDPT3 and Borchers' CSDP rules, but without their
-  // absolute floor of 10, which is far off scale for problems of thousands of blocks):
-  // eta = 10 max_b max(||F_0^b||, max_i ||F_i^b||) makes Z dominate every block's data;
-  // xi = 10 max_i (1 + |c_i|) / sum_b ||F_i^b|| sqrt(n_b) bounds <F_i, Y> below by c's size.
+// ---- The termination test, the centring and step rules (free: they read no block state) ----
+
+SolverStatus StatusOf(PdStop stop) {
+  switch (stop) {
+    case PdStop::kConverged: return SolverStatus::kOptimal;
+    case PdStop::kFarkasCertificate: return SolverStatus::kInfeasible;
+    case PdStop::kPrimalRay: return SolverStatus::kUnbounded;
+    case PdStop::kIterationLimit: return SolverStatus::kIterationLimit;
+    case PdStop::kLostDefiniteness:
+    case PdStop::kSchurFailure:
+    case PdStop::kStalled: return SolverStatus::kNumericalFailure;
+  }
+  return SolverStatus::kNumericalFailure;
+}
+
+const char* MessageOf(PdStop stop) {
+  switch (stop) {
+    case PdStop::kConverged: return "converged: relative gap and residuals within tolerance";
+    case PdStop::kFarkasCertificate:
+      return "primal infeasible: a dual certificate Y with <F0,Y> = 1, A(Y) ~ 0 was found";
+    case PdStop::kPrimalRay: return "dual infeasible: a primal ray x with c^T x = -1, sum x_i F_i >= 0 was found";
+    case PdStop::kIterationLimit: return "iteration limit reached";
+    case PdStop::kLostDefiniteness: return "an iterate lost positive definiteness (Cholesky of Z or Y failed)";
+    case PdStop::kSchurFailure: return "the Schur complement could not be factorised";
+    case PdStop::kStalled:
+      return "stalled: no progress in gap or residuals (ill-posed or ill-conditioned near the optimum)";
+  }
+  return "?";
+}
+
+std::optional<PdStop> TestTermination(const PdMeasures& m, int it, const BarrierSolverOptions& opt) {
+  if (m.pres <= opt.feasibility_tolerance && m.dres <= opt.feasibility_tolerance &&
+      m.RelativeGap() <= opt.gap_tolerance && m.RelativeComplementarity() <= 10 * opt.gap_tolerance) {
+    return PdStop::kConverged;
+  }
+  // Farkas certificate: Y with <F_0, Y> > 0 and A(Y) ~ 0 (primal infeasible).
+  if (m.dobj > 0.0 && m.ay_norm / m.dobj <= opt.infeasibility_tolerance) return PdStop::kFarkasCertificate;
+  // Primal ray: c^T x < 0 with sum x_i F_i = Z + (R + F_0), Z >= 0.
+  if (m.pobj < 0.0 && m.ray_res / (-m.pobj) <= opt.infeasibility_tolerance) return PdStop::kPrimalRay;
+  if (it >= opt.max_iterations) return PdStop::kIterationLimit;
+  return std::nullopt;
+}
+
+bool WithinReducedTolerances(const PdMeasures& m, const BarrierSolverOptions& opt) {
+  const double gap_tol = std::max(opt.inaccurate_gap_tolerance, opt.gap_tolerance);
+  const double feas_tol = std::max(opt.inaccurate_feasibility_tolerance, opt.feasibility_tolerance);
+  return m.RelativeGap() <= gap_tol && m.pres <= feas_tol && m.dres <= feas_tol &&
+         m.RelativeComplementarity() <= 10 * gap_tol;
+}
+
+InitialPoint InfeasibleStart(const SdpLayout& L) {
   double gmax = 0.0;
   Eigen::VectorXd fsum = Eigen::VectorXd::Zero(L.m);
   for (const LayoutBlock& blk : L.blocks) {
@@ -620,234 +663,254 @@ PdOutcome PdEngine::RunPrimalDual() {
   for (int i = 0; i < L.m; ++i) {
     if (fsum[i] > 0.0) yscale = std::max(yscale, (1.0 + std::abs(L.c[i])) / fsum[i]);
   }
-  const double eta = 10.0 * (gmax > 0.0 ? gmax : 1.0);
-  const double xi = 10.0 * (yscale > 0.0 ? yscale : 1.0);
+  return {10.0 * (gmax > 0.0 ? gmax : 1.0), 10.0 * (yscale > 0.0 ? yscale : 1.0)};
+}
+
+double CentringParameter(double mu, double mu_aff, double ap, double ad) {
+  const double expon = std::max(1.0, 3.0 * std::min(ap, ad) * std::min(ap, ad));
+  const double sigma = mu > 0.0 ? std::pow(std::max(mu_aff, 0.0) / mu, expon) : 0.0;
+  return std::clamp(sigma, 0.0, 1.0);
+}
+
+double StepFraction(double step_fraction, double ap, double ad) {
+  return std::min(step_fraction + 0.5 * (1.0 - step_fraction), 0.9 + 0.09 * std::min(ap, ad));
+}
+
+bool StallMonitor::Stalled(double merit, double ap, double ad) {
+  if (merit < best_merit * 0.999) {
+    best_merit = merit;
+    plateau = 0;
+  } else {
+    ++plateau;
+  }
+  tiny = std::max(ap, ad) < 1e-7 ? tiny + 1 : 0;
+  return tiny >= kTiny || plateau >= kPlateau;
+}
+
+// ---- The steps of the primal-dual iteration ----
+
+void PdEngine::SetInitialPoint(const InitialPoint& p) {
   std::fill(Z.begin(), Z.end(), 0.0);
   std::fill(Y.begin(), Y.end(), 0.0);
   for (const LayoutBlock& blk : L.blocks) {
     const int n = blk.size;
     for (int i = 0; i < n; ++i) {
       const std::size_t d = blk.diagonal ? std::size_t(i) : std::size_t(i) * n + i;
-      Z[blk.mat + d] = eta;
-      Y[blk.mat + d] = xi;
+      Z[blk.mat + d] = p.eta;
+      Y[blk.mat + d] = p.xi;
     }
   }
   x.setZero();
+}
+
+double PdEngine::Mu() const { return meas_.zy / double(std::max(1, L.total_dim)); }
+
+void PdEngine::CopyMeasures(int iterations, PdOutcome* out) const {
+  out->pobj = meas_.pobj;
+  out->dobj = meas_.dobj;
+  out->relgap = meas_.RelativeGap();
+  out->pres = meas_.pres;
+  out->dres = meas_.dres;
+  out->iterations = iterations;
+}
+
+void PdEngine::KeepBest(int iteration, double merit) {
+  if (!(merit < best_.merit)) return;
+  best_.merit = merit;
+  best_.x = x;
+  best_.Z = Z;
+  best_.Y = Y;
+  best_.iteration = iteration;
+}
+
+void PdEngine::SolveDirection(double sigma_mu, bool corrector, double* err_before, double* err_after) {
+  schur_.Solve(rhs_, &dx_);
+  for (int i : L.unused_vars) dx_[i] = 0.0;
+  Directions(sigma_mu, corrector);
+  RefineDirection(sigma_mu, corrector, err_before, err_after);
+}
+
+PredictorStep PdEngine::ComputePredictor(PdOutcome* out) {
+  PredictorStep p;
+  auto t0 = Clock::now();
+  if (!FactorBlocks(false)) {
+    out->schur_s += Since(t0);
+    p.failure = PdStop::kLostDefiniteness;
+    return p;
+  }
+  out->schur_s += Since(t0);
+  t0 = Clock::now();
+  bool reg = false;
+  const bool factored = schur_.Factor(&reg);
+  out->factor_s += Since(t0);
+  t0 = Clock::now();
+  Rhs(0.0, false, r_);
+  out->schur_s += Since(t0);
+  t0 = Clock::now();
+  if (factored) SolveDirection(0.0, false, &p.err_before, &p.err_after);
+  // M not numerically positive definite (its Cholesky failed and a shifted M or an LDLT
+  // stood in): try the factor from the QR of the stacked H, and keep the direction whose
+  // error against the operator, ||r - A(dY)||, is smaller (docs/lmi-solver.md). Also
+  // triggering on a large error of an unshifted LLT's direction was measured: no better
+  // on SDPLIB (control5 then stalls at relative gap 1.0e-8).
+  if (!schur_.sparse() && opt.schur_qr_fallback && (!factored || reg)) {
+    dx_alt_ = dx_;
+    if (FactorSchurByQr()) {
+      double q0 = 0.0, q1 = 0.0;
+      SolveDirection(0.0, false, &q0, &q1);
+      if (q1 < p.err_after) {
+        p.err_before = q0;
+        p.err_after = q1;
+        p.qr = true;
+      } else {
+        schur_.RestorePreviousFactor();
+        dx_ = dx_alt_;
+        Directions(0.0, false);
+      }
+    }
+  }
+  out->factor_s += Since(t0);
+  if (!(p.err_after < kInf)) {
+    p.failure = PdStop::kSchurFailure;
+    return p;
+  }
+  t0 = Clock::now();
+  if (opt.project_dual_direction && meas_.dres <= 1e-6) ProjectDualDirection();
+  double apm, adm;
+  StepMaxima(1.0, 1.0, &apm, &adm);
+  p.ap = std::min(1.0, apm);
+  p.ad = std::min(1.0, adm);
+  out->line_s += Since(t0);
+  return p;
+}
+
+double PdEngine::PredictedMu(const PredictorStep& p) {
+  double dzy, zdy, dzdy;
+  DirectionDots(&dzy, &zdy, &dzdy);
   const double n_dim = std::max(1, L.total_dim);
-  const double frac = opt.step_fraction;
-  int stall = 0, tiny = 0;
-  double prev_merit = kInf;
-  double last_ap = 0.0, last_ad = 0.0, last_sigma = 0.0;
-  double best_merit = kInf;
-  int best_it = -1;
-  Eigen::VectorXd best_x;
-  std::vector<double> best_Z, best_Y;
-  // Ends a run that did not converge: back to the best iterate if the last one is worse.
-  auto end_unconverged = [&](SolverStatus status, const char* message, int iterations) {
+  return (meas_.zy + p.ap * dzy + p.ad * zdy + p.ap * p.ad * dzdy) / n_dim;
+}
+
+void PdEngine::SecondOrderTerm() {
+  ParallelFor(chunks_.count(), threads_, [&](int k, int) {
+    for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
+      const LayoutBlock& blk = L.blocks[b];
+      const int n = blk.size;
+      if (blk.diagonal) {
+        for (int i = 0; i < n; ++i) C_[blk.mat + i] = dZ_[blk.mat + i] * dY_[blk.mat + i];
+      } else {
+        DispatchSize(n, [&](auto tag) {
+          DenseKernels<decltype(tag)::value>::Prod(&dZ_[blk.mat], &dY_[blk.mat], &C_[blk.mat], n, false);
+        });
+      }
+    }
+  });
+}
+
+CorrectorStep PdEngine::ComputeCorrector(double sigma_mu, PdOutcome* out) {
+  CorrectorStep c;
+  auto t0 = Clock::now();
+  Rhs(sigma_mu, true, r_);
+  out->schur_s += Since(t0);
+  t0 = Clock::now();
+  schur_.Solve(rhs_, &dx_);
+  for (int i : L.unused_vars) dx_[i] = 0.0;
+  out->factor_s += Since(t0);
+  t0 = Clock::now();
+  Directions(sigma_mu, true);
+  c.refinement_steps = RefineDirection(sigma_mu, true, &c.err_before, &c.err_after);
+  if (opt.project_dual_direction && meas_.dres <= 1e-6) ProjectDualDirection();
+  out->line_s += Since(t0);
+  return c;
+}
+
+StepPair PdEngine::StepLengths(double gamma) {
+  double apm, adm;
+  StepMaxima(1.0 / gamma, 1.0 / gamma, &apm, &adm);
+  StepPair s{std::min(1.0, gamma * apm), std::min(1.0, gamma * adm)};
+  for (int bt = 0; s.ap > 0.0 && !DefiniteAfterStep(0, s.ap); ++bt) s.ap = bt < 40 ? 0.8 * s.ap : 0.0;
+  for (int bt = 0; s.ad > 0.0 && !DefiniteAfterStep(1, s.ad); ++bt) s.ad = bt < 40 ? 0.8 * s.ad : 0.0;
+  return s;
+}
+
+void PdEngine::TakeStep(const StepPair& s) {
+  x += s.ap * dx_;
+  for (std::size_t e = 0; e < L.total_mat; ++e) {
+    Z[e] += s.ap * dZ_[e];
+    Y[e] += s.ad * dY_[e];
+  }
+}
+
+PdOutcome PdEngine::EndUnconverged(PdStop stop, int iterations, PdOutcome* out) {
+  Measure();
+  if (best_.iteration >= 0 && meas_.Merit() > best_.merit) {
+    x = best_.x;
+    Z = best_.Z;
+    Y = best_.Y;
     Measure();
-    const double relgap = std::abs(pobj_ - dobj_) / (1.0 + std::abs(pobj_) + std::abs(dobj_));
-    if (best_it >= 0 && std::max({relgap, pres_, dres_}) > best_merit) {
-      x = best_x;
-      Z = best_Z;
-      Y = best_Y;
-      Measure();
-    }
-    out.pobj = pobj_;
-    out.dobj = dobj_;
-    out.relgap = std::abs(pobj_ - dobj_) / (1.0 + std::abs(pobj_) + std::abs(dobj_));
-    out.pres = pres_;
-    out.dres = dres_;
-    out.iterations = iterations;
-    out.status = status;
-    out.message = message;
-    // A stall or breakdown whose best iterate is within the reduced tolerances is an answer
-    // to that accuracy (the same tests as convergence, with the looser tolerances).
-    const double gap_tol = std::max(opt.inaccurate_gap_tolerance, opt.gap_tolerance);
-    const double feas_tol = std::max(opt.inaccurate_feasibility_tolerance, opt.feasibility_tolerance);
-    if (status == SolverStatus::kNumericalFailure && out.relgap <= gap_tol && pres_ <= feas_tol && dres_ <= feas_tol &&
-        zy_ / (1.0 + std::abs(pobj_) + std::abs(dobj_)) <= 10 * gap_tol) {
-      out.status = SolverStatus::kOptimalInaccurate;
-      out.message += "; the best iterate meets the reduced tolerances (inaccurate_gap_tolerance, "
-                     "inaccurate_feasibility_tolerance)";
-    }
-    return out;
-  };
+  }
+  CopyMeasures(iterations, out);
+  out->status = StatusOf(stop);
+  out->message = MessageOf(stop);
+  // A stall or breakdown whose best iterate is within the reduced tolerances is an answer
+  // to that accuracy.
+  if (out->status == SolverStatus::kNumericalFailure && WithinReducedTolerances(meas_, opt)) {
+    out->status = SolverStatus::kOptimalInaccurate;
+    out->message += "; the best iterate meets the reduced tolerances (inaccurate_gap_tolerance, "
+                    "inaccurate_feasibility_tolerance)";
+  }
+  return *out;
+}
+
+PdOutcome PdEngine::RunPrimalDual() {
+  PdOutcome out;
+  out.sparse = schur_.sparse();
+  SetInitialPoint(InfeasibleStart(L));
+  best_ = BestIterate();
+  StallMonitor stall;
+  StepPair last;
+  double last_sigma = 0.0;
   for (int it = 0;; ++it) {
     auto t0 = Clock::now();
     Measure();
     out.line_s += Since(t0);
-    out.pobj = pobj_;
-    out.dobj = dobj_;
-    out.relgap = std::abs(pobj_ - dobj_) / (1.0 + std::abs(pobj_) + std::abs(dobj_));
-    out.pres = pres_;
-    out.dres = dres_;
-    out.iterations = it;
-    const double mu = zy_ / n_dim;
-    // The best iterate so far (by the merit max(gap, residuals)): an interior-point method
-    // near the limit of its working accuracy can drift away from a point it has passed, and
-    // an answer that did not converge reports the best point met, not the last one.
-    const double merit_now = std::max({out.relgap, pres_, dres_});
-    if (merit_now < best_merit) {
-      best_merit = merit_now;
-      best_x = x;
-      best_Z = Z;
-      best_Y = Y;
-      best_it = it;
-    }
+    CopyMeasures(it, &out);
+    const double mu = Mu();
+    const double merit = meas_.Merit();
+    KeepBest(it, merit);
     if (opt.verbose) {
       std::fprintf(stderr,
                    "it %3d  pobj %+.10e  dobj %+.10e  relgap %.2e  pres %.2e  dres %.2e  mu %.2e  ap %.3f  ad %.3f  "
                    "sigma %.2e\n",
-                   it, pobj_, dobj_, out.relgap, pres_, dres_, mu, last_ap, last_ad, last_sigma);
+                   it, meas_.pobj, meas_.dobj, out.relgap, meas_.pres, meas_.dres, mu, last.ap, last.ad, last_sigma);
     }
-    if (pres_ <= opt.feasibility_tolerance && dres_ <= opt.feasibility_tolerance &&
-        out.relgap <= opt.gap_tolerance && zy_ / (1.0 + std::abs(pobj_) + std::abs(dobj_)) <= 10 * opt.gap_tolerance) {
-      out.status = SolverStatus::kOptimal;
-      out.message = "converged: relative gap and residuals within tolerance";
+    if (const std::optional<PdStop> stop = TestTermination(meas_, it, opt)) {
+      if (*stop == PdStop::kIterationLimit) return EndUnconverged(*stop, it, &out);
+      if (*stop == PdStop::kPrimalRay) ray = x / (-meas_.pobj);
+      out.status = StatusOf(*stop);
+      out.message = MessageOf(*stop);
       return out;
     }
-    // Farkas certificate: Y with <F_0, Y> > 0 and A(Y) ~ 0 (primal infeasible).
-    if (dobj_ > 0.0 && ay_norm_ / dobj_ <= opt.infeasibility_tolerance) {
-      out.status = SolverStatus::kInfeasible;
-      out.message = "primal infeasible: a dual certificate Y with <F0,Y> = 1, A(Y) ~ 0 was found";
-      return out;
-    }
-    // Primal ray: c^T x < 0 with sum x_i F_i = Z + (R + F_0), Z >= 0.
-    if (pobj_ < 0.0 && ray_res_ / (-pobj_) <= opt.infeasibility_tolerance) {
-      out.status = SolverStatus::kUnbounded;
-      out.message = "dual infeasible: a primal ray x with c^T x = -1, sum x_i F_i >= 0 was found";
-      ray = x / (-pobj_);
-      return out;
-    }
-    if (it >= opt.max_iterations) {
-      return end_unconverged(SolverStatus::kIterationLimit, "iteration limit reached", it);
-    }
+    const PredictorStep pred = ComputePredictor(&out);
+    if (pred.failure) return EndUnconverged(*pred.failure, it, &out);
+    out.qr_factorisations += pred.qr;
     t0 = Clock::now();
-    if (!FactorBlocks(false)) {
-      out.schur_s += Since(t0);
-      return end_unconverged(SolverStatus::kNumericalFailure,
-                             "an iterate lost positive definiteness (Cholesky of Z or Y failed)", it);
-    }
-    out.schur_s += Since(t0);
-    t0 = Clock::now();
-    bool reg = false;
-    const bool factored = schur_.Factor(&reg);
-    out.factor_s += Since(t0);
-    t0 = Clock::now();
-    Rhs(0.0, false, r_);
-    out.schur_s += Since(t0);
-    t0 = Clock::now();
-    double pe0 = kInf, pe1 = kInf;
-    if (factored) {
-      schur_.Solve(rhs_, &dx_);
-      for (int i : L.unused_vars) dx_[i] = 0.0;
-      Directions(0.0, false);
-      RefineDirection(0.0, false, &pe0, &pe1);
-    }
-    // M not numerically positive definite (its Cholesky failed and a shifted M or an LDLT
-    // stood in): try the factor from the QR of the stacked H, and keep the direction whose
-    // error against the operator, ||r - A(dY)||, is smaller (docs/lmi-solver.md). Also
-    // triggering on a large error of an unshifted LLT's direction was measured: no better
-    // on SDPLIB (control5 then stalls at relative gap 1.0e-8).
-    if (!schur_.sparse() && opt.schur_qr_fallback && (!factored || reg)) {
-      dx_alt_ = dx_;
-      if (FactorSchurByQr()) {
-        double q0 = 0.0, q1 = 0.0;
-        schur_.Solve(rhs_, &dx_);
-        for (int i : L.unused_vars) dx_[i] = 0.0;
-        Directions(0.0, false);
-        RefineDirection(0.0, false, &q0, &q1);
-        if (q1 < pe1) {
-          pe0 = q0;
-          pe1 = q1;
-          ++out.qr_factorisations;
-        } else {
-          schur_.RestorePreviousFactor();
-          dx_ = dx_alt_;
-          Directions(0.0, false);
-        }
-      }
-    }
-    if (!(pe1 < kInf)) {
-      out.factor_s += Since(t0);
-      return end_unconverged(SolverStatus::kNumericalFailure, "the Schur complement could not be factorised", it);
-    }
-    out.factor_s += Since(t0);
-    t0 = Clock::now();
-    if (opt.project_dual_direction && dres_ <= 1e-6) ProjectDualDirection();
-    double apm, adm;
-    StepMaxima(1.0, 1.0, &apm, &adm);
-    const double ap_a = std::min(1.0, apm), ad_a = std::min(1.0, adm);
-    double dzy, zdy, dzdy;
-    DirectionDots(&dzy, &zdy, &dzdy);
-    const double mu_aff = (zy_ + ap_a * dzy + ad_a * zdy + ap_a * ad_a * dzdy) / n_dim;
-    // Mehrotra's centring (SDPT3's exponent: less aggressive after short predictor steps).
-    const double expon = std::max(1.0, 3.0 * std::min(ap_a, ad_a) * std::min(ap_a, ad_a));
-    double sigma = mu > 0.0 ? std::pow(std::max(mu_aff, 0.0) / mu, expon) : 0.0;
-    sigma = std::clamp(sigma, 0.0, 1.0);
-    // Mehrotra's second-order term C = dZ_aff dY_aff.
-    ParallelFor(chunks_.count(), threads_, [&](int k, int) {
-      for (int b = chunks_.begin[k]; b < chunks_.begin[k + 1]; ++b) {
-        const LayoutBlock& blk = L.blocks[b];
-        const int n = blk.size;
-        if (blk.diagonal) {
-          for (int i = 0; i < n; ++i) C_[blk.mat + i] = dZ_[blk.mat + i] * dY_[blk.mat + i];
-        } else {
-          DispatchSize(n, [&](auto tag) {
-            DenseKernels<decltype(tag)::value>::Prod(&dZ_[blk.mat], &dY_[blk.mat], &C_[blk.mat], n, false);
-          });
-        }
-      }
-    });
+    const double sigma = CentringParameter(mu, PredictedMu(pred), pred.ap, pred.ad);
+    SecondOrderTerm();
     out.line_s += Since(t0);
+    const CorrectorStep corr = ComputeCorrector(sigma * mu, &out);
     t0 = Clock::now();
-    Rhs(sigma * mu, true, r_);
-    out.schur_s += Since(t0);
-    t0 = Clock::now();
-    schur_.Solve(rhs_, &dx_);
-    for (int i : L.unused_vars) dx_[i] = 0.0;
-    out.factor_s += Since(t0);
-    t0 = Clock::now();
-    Directions(sigma * mu, true);
-    double ce0 = 0.0, ce1 = 0.0;
-    const int csteps = RefineDirection(sigma * mu, true, &ce0, &ce1);
-    if (opt.project_dual_direction && dres_ <= 1e-6) ProjectDualDirection();
-    // Step fraction towards the boundary: SDPT3's 0.9 + 0.09 min(steps), capped by
-    // step_fraction's complement so that a user can ask for more caution.
-    const double gamma = std::min(frac + 0.5 * (1.0 - frac), 0.9 + 0.09 * std::min(ap_a, ad_a));
-    StepMaxima(1.0 / gamma, 1.0 / gamma, &apm, &adm);
-    double ap = std::min(1.0, gamma * apm), ad = std::min(1.0, gamma * adm);
-    for (int bt = 0; ap > 0.0 && !DefiniteAfterStep(0, ap); ++bt) ap = bt < 40 ? 0.8 * ap : 0.0;
-    for (int bt = 0; ad > 0.0 && !DefiniteAfterStep(1, ad); ++bt) ad = bt < 40 ? 0.8 * ad : 0.0;
-    last_ap = ap;
-    last_ad = ad;
+    last = StepLengths(StepFraction(opt.step_fraction, pred.ap, pred.ad));
     last_sigma = sigma;
     if (opt.verbose) {
       const double sc = 1.0 + L.c_norm;
       std::fprintf(stderr, "        schur %d pivot ratio %.2e  dir err pred %.2e -> %.2e  corr %.2e -> %.2e (%d)\n",
-                   schur_.FactorKind(), schur_.PivotRatio(), pe0 / sc, pe1 / sc, ce0 / sc, ce1 / sc, csteps);
+                   schur_.FactorKind(), schur_.PivotRatio(), pred.err_before / sc, pred.err_after / sc,
+                   corr.err_before / sc, corr.err_after / sc, corr.refinement_steps);
     }
-    x += ap * dx_;
-    for (std::size_t e = 0; e < L.total_mat; ++e) {
-      Z[e] += ap * dZ_[e];
-      Y[e] += ad * dY_[e];
-    }
+    TakeStep(last);
     out.line_s += Since(t0);
-    // Stall: tiny steps, or no new best of gap and residuals for many iterations (an
-    // interior-point merit is not monotone, so only a long plateau counts).
-    const double merit = std::max({out.relgap, pres_, dres_});
-    if (merit < prev_merit * 0.999) {
-      prev_merit = merit;
-      stall = 0;
-    } else {
-      ++stall;
-    }
-    tiny = std::max(ap, ad) < 1e-7 ? tiny + 1 : 0;
-    if (tiny >= 3 || stall >= 20) {
-      return end_unconverged(
-          SolverStatus::kNumericalFailure,
-          "stalled: no progress in gap or residuals (ill-posed or ill-conditioned near the optimum)", it + 1);
-    }
+    if (stall.Stalled(merit, last.ap, last.ad)) return EndUnconverged(PdStop::kStalled, it + 1, &out);
   }
 }
 
