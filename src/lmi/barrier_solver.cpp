@@ -1,6 +1,5 @@
 #include "fzlmi/lmi/barrier_solver.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,8 +8,10 @@
 
 #include "fzlmi/core/error.hpp"
 #include "block_generation.hpp"
+#include "maxdet.hpp"
 #include "pd_engine.hpp"
 #include "sdp_layout.hpp"
+#include "solver_result.hpp"
 
 namespace fzlmi::lmi {
 
@@ -192,90 +193,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Per-block matrices of the original problem from the layout's scaled storage.
-std::vector<Eigen::MatrixXd> Unpack(const internal::SdpLayout& L, const std::vector<double>& v, double factor) {
-  std::vector<Eigen::MatrixXd> out(L.blocks.size());
-  for (std::size_t b = 0; b < L.blocks.size(); ++b) {
-    const auto& blk = L.blocks[b];
-    if (blk.diagonal) {
-      out[b] = factor * Eigen::Map<const Eigen::MatrixXd>(&v[blk.mat], blk.size, 1);
-    } else {
-      out[b] = factor * Eigen::Map<const Eigen::MatrixXd>(&v[blk.mat], blk.size, blk.size);
-    }
-  }
-  return out;
-}
-
-// sum_i x_i F_i - offset * F_0 on the original data, per block.
-std::vector<Eigen::MatrixXd> Evaluate(const SdpProblem& p, const Eigen::VectorXd& x, double f0_factor) {
-  std::vector<Eigen::MatrixXd> out(p.blocks.size());
-  for (std::size_t b = 0; b < p.blocks.size(); ++b) {
-    const SdpBlock& blk = p.blocks[b];
-    if (blk.diagonal) {
-      // The diagonal only (an LP block of tens of thousands of rows has no room for its square).
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(blk.size);
-      for (const BlockCoefficient& k : blk.coefficients) {
-        const double w = k.var == 0 ? -f0_factor : x[k.var - 1];
-        if (w == 0.0) continue;
-        if (k.IsDense()) {
-          d += w * k.dense.diagonal();
-        } else {
-          for (const SymEntry& e : k.entries) d(e.row) += w * e.value;
-        }
-      }
-      out[b] = d;
-      continue;
-    }
-    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(blk.size, blk.size);
-    for (const BlockCoefficient& k : blk.coefficients) {
-      const double w = k.var == 0 ? -f0_factor : x[k.var - 1];
-      if (w == 0.0) continue;
-      if (k.IsDense()) {
-        m += w * k.dense;
-      } else {
-        for (const SymEntry& e : k.entries) {
-          m(e.row, e.col) += w * e.value;
-          if (e.row != e.col) m(e.col, e.row) += w * e.value;
-        }
-      }
-    }
-    out[b] = m;
-  }
-  return out;
-}
-
-void FillCommon(const internal::SdpLayout& L, const internal::PdEngine& e, BarrierSolverSummary* s) {
-  s->num_vars = L.m;
-  s->num_blocks = static_cast<int>(L.blocks.size());
-  s->sparse_schur = e.sparse();
-  s->sparse_coefficient_blocks = 0;
-  for (const auto& b : L.blocks) s->sparse_coefficient_blocks += b.sparse;
-  s->num_threads = e.threads();
-}
-
-// A variable on no block with a cost is a ray by itself: fills *res (kUnbounded) and
-// returns true when there is one.
-bool UnusedVariableRay(const SdpProblem& problem, const internal::SdpLayout& L, Clock::time_point t_start,
-                       BarrierSolverResult* res) {
-  for (int i : L.unused_vars) {
-    if (problem.c[i] == 0.0) continue;
-    BarrierSolverSummary& s = res->summary;
-    res->x = Eigen::VectorXd::Zero(problem.num_vars);
-    res->x[i] = -1.0 / problem.c[i];
-    res->slack = Evaluate(problem, res->x, 0.0);
-    res->dual = Unpack(L, std::vector<double>(L.total_mat, 0.0), 1.0);
-    s.status = SolverStatus::kUnbounded;
-    s.message = "variable " + std::to_string(i + 1) + " has a cost but appears on no block";
-    s.num_vars = L.m;
-    s.num_blocks = int(L.blocks.size());
-    s.primal_objective = -std::numeric_limits<double>::infinity();
-    s.objective = s.primal_objective;
-    s.total_s = Since(t_start);
-    return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 namespace internal {
@@ -317,14 +234,14 @@ BarrierSolverResult SolveWhole(const SdpProblem& problem, SolveMode mode, const 
   s.primal_residual = out.pres;
   s.dual_residual = out.dres;
   res.x = L.s0 * L.d.cwiseProduct(e.x);
-  res.slack = Unpack(L, e.Z, L.s0);
-  res.dual = Unpack(L, e.Y, L.sc);
+  res.slack = UnpackBlocks(L, e.Z, L.s0);
+  res.dual = UnpackBlocks(L, e.Y, L.sc);
   if (out.status == SolverStatus::kInfeasible) {
     // Y normalised to <F_0, Y> = 1.
-    res.dual = Unpack(L, e.Y, 1.0 / (L.s0 * out.dobj));
+    res.dual = UnpackBlocks(L, e.Y, 1.0 / (L.s0 * out.dobj));
   } else if (out.status == SolverStatus::kUnbounded) {
     res.x = L.d.cwiseProduct(e.ray) / L.sc;
-    res.slack = Evaluate(problem, res.x, 0.0);
+    res.slack = EvaluateBlocks(problem, res.x, 0.0);
   }
   s.objective = s.primal_objective;
   if (mode == SolveMode::kMaximiseMargin && out.status != SolverStatus::kInfeasible &&
@@ -350,10 +267,6 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
   const auto t_start = Clock::now();
   ValidateSdpProblem(problem);
   const Options& o = options_;
-  BarrierSolverResult res;
-  Summary& s = res.summary;
-  s.mode = mode;
-  s.margin = std::numeric_limits<double>::quiet_NaN();
   int margin_var = -1;
   if (mode == SolveMode::kMaximiseMargin) {
     for (int i = 0; i < problem.num_vars; ++i) {
@@ -379,6 +292,9 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
                        ", the problem has " + std::to_string(problem.blocks.size()));
     }
   }
+  // Dispatch: the primal-dual modes by block generation or on the whole problem, the
+  // barrier modes by phase I and the barrier method (maxdet.hpp).
+  BarrierSolverResult res;
   if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin) {
     if (!internal::SolveByBlockGeneration(problem, mode, o, margin_var, &res)) {
       res = internal::SolveWhole(problem, mode, o, margin_var);
@@ -388,133 +304,8 @@ BarrierSolverResult BarrierSolver::Solve(const SdpProblem& problem, SolveMode mo
     res.summary.total_s = Since(t_start);
     return res;
   }
-  auto t0 = Clock::now();
-  const internal::SdpLayout L = internal::BuildLayout(problem, true, nullptr, o.coefficient_storage);
-  s.setup_s = Since(t0);
-
-  // A variable on no block with a cost is a ray by itself.
-  if (mode == SolveMode::kMinimiseObjective || mode == SolveMode::kMaximiseMargin || mode == SolveMode::kMaxDet) {
-    if (UnusedVariableRay(problem, L, t_start, &res)) return res;
-  }
-
-  // ---- analytic centre and MAXDET: phase I, then a barrier method ----
-  // Phase I: minimise s s.t. F(x) + s I >= 0, s >= -1.
-  SdpProblem aug = problem;
-  aug.num_vars = problem.num_vars + 1;
-  aug.c = Eigen::VectorXd::Zero(aug.num_vars);
-  aug.c[problem.num_vars] = 1.0;
-  for (SdpBlock& b : aug.blocks) {
-    BlockCoefficient k;
-    k.var = aug.num_vars;
-    for (int i = 0; i < b.size; ++i) k.entries.push_back({i, i, 1.0});
-    b.coefficients.push_back(std::move(k));
-  }
-  {
-    SdpBlock lb;
-    lb.size = 1;
-    lb.diagonal = true;
-    lb.label = "phase I bound s >= -1";
-    lb.coefficients.push_back({0, Eigen::MatrixXd(), {{0, 0, -1.0}}});
-    lb.coefficients.push_back({aug.num_vars, Eigen::MatrixXd(), {{0, 0, 1.0}}});
-    aug.blocks.push_back(std::move(lb));
-  }
-  Options o1 = o;
-  o1.gap_tolerance = 1e-6;
-  o1.feasibility_tolerance = 1e-8;
-  const internal::SdpLayout L1 = internal::BuildLayout(aug, true, nullptr, o.coefficient_storage);
-  internal::PdEngine e1(L1, o1);
-  const internal::PdOutcome out1 = e1.RunPrimalDual();
-  s.iterations = out1.iterations;
-  s.schur_s = out1.schur_s;
-  s.factor_s = out1.factor_s;
-  s.line_search_s = out1.line_s;
-  const Eigen::VectorXd x1 = L1.s0 * L1.d.cwiseProduct(e1.x);
-  const double s_star = x1[problem.num_vars];
-  internal::PdEngine e(L, o);
-  FillCommon(L, e, &s);
-  e.x = x1.head(problem.num_vars).cwiseQuotient(L.d) / L.s0;
-  if (!e.SetSlackFromX()) {
-    s.status = (out1.status == SolverStatus::kOptimal && s_star > 0.0) ? SolverStatus::kInfeasible
-                                                                          : SolverStatus::kNumericalFailure;
-    s.message = s.status == SolverStatus::kInfeasible
-                    ? "no strictly feasible point: phase I ended with s* = " + std::to_string(s_star)
-                    : std::string("phase I found no strictly feasible point: ") + out1.message;
-    if (s.status == SolverStatus::kInfeasible && std::abs(s_star) <= o.margin_tolerance) {
-      s.status = SolverStatus::kMarginal;
-      s.message = "the feasible set has no interior (phase I s* ~ 0)";
-    }
-    res.x = e.x;
-    res.slack = Evaluate(problem, x1.head(problem.num_vars), 1.0);
-    res.dual = Unpack(L1, e1.Y, L1.sc);
-    res.dual.pop_back();
-    s.total_s = Since(t_start);
-    return res;
-  }
-  const int nb = static_cast<int>(L.blocks.size());
-  std::vector<char> is_g(nb, mode == SolveMode::kAnalyticCentre ? 1 : 0);
-  for (int b : o.logdet_blocks) is_g[b] = 1;
-  int n_f = 0;
-  for (int b = 0; b < nb; ++b) {
-    if (!is_g[b]) n_f += L.blocks[b].size;
-  }
-  // Linear term of the scaled objective: c^T x = s0 (d.*c)^T xbar = s0 sc cbar^T xbar.
-  const Eigen::VectorXd lin = mode == SolveMode::kAnalyticCentre ? Eigen::VectorXd::Zero(L.m)
-                                                                  : Eigen::VectorXd(L.s0 * L.sc * L.c);
-  double tau = 1.0;
-  std::vector<double> w(nb, 1.0);
-  internal::CentreOutcome centre{SolverStatus::kOptimal, ""};
-  double obj = 0.0;
-  auto objective = [&]() {
-    double v = lin.dot(e.x);
-    for (int b = 0; b < nb; ++b) {
-      if (is_g[b]) v -= e.BlockLogDet(b) + L.blocks[b].size * std::log(L.s0);
-    }
-    return v;
-  };
-  for (int outer = 0;; ++outer) {
-    for (int b = 0; b < nb; ++b) w[b] = is_g[b] ? tau : 1.0;
-    const int remaining = std::max(1, o.max_iterations - s.iterations);
-    centre = e.Centre(tau * lin, w, remaining, &s.iterations);
-    if (!centre.centred()) break;
-    obj = objective();
-    if (n_f == 0 || double(n_f) / tau <= o.gap_tolerance * std::max(1.0, std::abs(obj))) break;
-    if (s.iterations >= o.max_iterations) {
-      centre = {SolverStatus::kIterationLimit, "iteration limit reached"};
-      break;
-    }
-    tau *= 20.0;
-  }
-  e.SetSlackFromX();
-  res.x = L.s0 * L.d.cwiseProduct(e.x);
-  res.slack = Evaluate(problem, res.x, 1.0);
-  // Central-path duals: W_b = Z_b^-1 on log-det blocks, Z_b^-1 / tau on the others.
-  res.dual.resize(nb);
-  for (int b = 0; b < nb; ++b) {
-    const Eigen::MatrixXd& z = res.slack[b];
-    const double wb = is_g[b] ? 1.0 : 1.0 / tau;
-    if (L.blocks[b].diagonal) {
-      res.dual[b] = wb * z.cwiseInverse();
-    } else {
-      res.dual[b] = wb * z.llt().solve(Eigen::MatrixXd::Identity(z.rows(), z.cols()));
-    }
-  }
-  s.primal_objective = problem.c.dot(res.x);
-  obj = objective();
-  s.objective = mode == SolveMode::kAnalyticCentre ? obj : obj;
-  s.gap = mode == SolveMode::kAnalyticCentre ? 0.0 : double(n_f) / tau;
-  s.dual_objective = s.objective - s.gap;
-  s.relative_gap = s.gap / std::max(1.0, std::abs(s.objective));
-  s.primal_residual = 0.0;
-  s.dual_residual = 0.0;
-  if (centre.centred()) {
-    s.status = SolverStatus::kOptimal;
-    s.message = mode == SolveMode::kAnalyticCentre ? "analytic centre found (Newton decrement below tolerance)"
-                                                   : "MAXDET optimum: barrier gap n_F / tau within tolerance";
-  } else {
-    s.status = centre.status;
-    s.message = centre.message;
-  }
-  s.total_s = Since(t_start);
+  res = internal::SolveMaxDet(problem, mode, o);
+  res.summary.total_s = Since(t_start);
   return res;
 }
 
