@@ -135,6 +135,47 @@ TEST(RunMetrics, TorqueVelocityErrorAndAdaptationFigures) {
   EXPECT_EQ(m.t_last, 1.5);
 }
 
+TEST(RunMetrics, AnyJointCount) {
+  // The Eigen::Dynamic instantiation with three joints: per-joint figures by joint.
+  ClosedLoopSample<Eigen::Dynamic> s;
+  std::vector<double> tf = {2.0}, tg = {1.0, 0.5, 1.5};
+  s.theta_f = tf.data();
+  s.theta_f_size = 1;
+  s.theta_g = tg.data();
+  s.theta_g_size = 3;
+  s.x = Eigen::VectorXd::Zero(6);
+  s.x_hat = Eigen::VectorXd::Zero(6);
+  s.x_r = Eigen::VectorXd::Zero(6);
+  s.e = Eigen::VectorXd::Zero(6);
+  s.u = Eigen::Vector3d(1.0, -5.0, 2.0);
+  s.g_hat_raw = Eigen::Vector3d(1.0, 0.7, 1.9);
+  s.g_hat = s.g_hat_raw;
+  s.f_hat = Eigen::VectorXd::Zero(3);
+  RunMetrics<Eigen::Dynamic> m(3, 0.0, 0.0);
+  TrajectoryRecorder<Eigen::Dynamic> rec(3, 0.0);
+  for (int k = 0; k <= 4; ++k) {
+    s.t = 0.25 * k;
+    s.e << 0.1 * k, 0, -0.2, 0, 0.3, 0;  // joint errors at e(0), e(2), e(4)
+    s.x(5) = 0.5;                        // qd_3 - qd_hat_3 = 0.5
+    m.OnSample(s);
+    rec.OnSample(s);
+  }
+  rec.Finish();
+  EXPECT_NEAR(m.tail_max_abs_error(0), 0.4, 1e-15);
+  EXPECT_NEAR(m.tail_max_abs_error(1), 0.2, 1e-15);
+  EXPECT_NEAR(m.tail_max_abs_error(2), 0.3, 1e-15);
+  // Joint 1: (0.1^2 + 0.2^2 + 0.3^2 + 0.4^2) * 0.25 / 1 = 0.075.
+  EXPECT_NEAR(m.tail_rms_error(0), std::sqrt(0.075), 1e-15);
+  EXPECT_NEAR(m.tail_rms_error(2), 0.3, 1e-15);
+  EXPECT_EQ(m.max_abs_u, Eigen::Vector3d(1.0, 5.0, 2.0));
+  EXPECT_EQ(m.max_abs_velocity_estimation_error, Eigen::Vector3d(0.0, 0.0, 0.5));
+  EXPECT_EQ(m.min_theta_g, 0.5);
+  EXPECT_EQ(m.max_g_hat, 1.9);
+  EXPECT_EQ(rec.rows().size(), 5u);
+  EXPECT_EQ(rec.Column("qd_3"), std::vector<double>(5, 0.5));
+  EXPECT_EQ(rec.Column("u_2"), std::vector<double>(5, -5.0));
+}
+
 TEST(TrajectoryRecorder, ColumnNames) {
   TrajectoryRecorder<2> r(2, 0.0);
   const std::vector<std::string> want = {"t",        "q_1",      "q_2",      "qd_1",         "qd_2",        "q_hat_1",
