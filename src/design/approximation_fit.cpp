@@ -233,7 +233,7 @@ ApproximationErrorReport FitApproximationError(const robot::Manipulator& model, 
   for (const auto& q : re_q) re.push_back(Evaluate(model, bases, q, &values));
 
   ApproximationErrorReport rep;
-  rep.source = "fitted";
+  rep.source = ApproximationSource::kFitted;
   const bool frob = o.theta_g_bound == control::ThetaGBound::kFrobenius;
   rep.theta_g_bound = frob ? "frobenius" : "elementwise";
   rep.q_min = o.q_min;

@@ -291,8 +291,8 @@ PointReport PointFromJson(const json& j) {
 }
 
 json ApproximationJson(const ApproximationErrorReport& a) {
-  json j = {{"source", a.source}, {"eps0", Vec(a.eps0)}};
-  if (a.source != "fitted") return j;
+  json j = {{"source", ToString(a.source)}, {"eps0", Vec(a.eps0)}};
+  if (a.source != ApproximationSource::kFitted) return j;
   j["method"] = a.method;
   j["theta_g_bound"] = a.theta_g_bound;
   j["region"] = {{"q_min", Vec(a.q_min)}, {"q_max", Vec(a.q_max)}};
@@ -313,11 +313,9 @@ json ApproximationJson(const ApproximationErrorReport& a) {
 
 ApproximationErrorReport ApproximationFromJson(const json& j) {
   ApproximationErrorReport a;
-  a.source = GetStr(j, "source");
-  if (a.source != "given" && a.source != "fitted" && a.source != "spec_grid" && a.source != "not_recorded")
-    throw InputError("certificate: key 'approximation_error.source' must be given, fitted, spec_grid or not_recorded");
+  a.source = ParseApproximationSource(GetStr(j, "source"), "certificate: key 'approximation_error.source'");
   a.eps0 = GetVec(j, "eps0");
-  if (a.source != "fitted") return a;
+  if (a.source != ApproximationSource::kFitted) return a;
   a.method = GetStr(j, "method");
   a.theta_g_bound = GetStr(j, "theta_g_bound");
   a.q_min = GetVec(j.at("region"), "q_min");
@@ -489,7 +487,7 @@ Certificate CertificateFromJson(const std::string& text) {
     c.assumptions = j.at("assumptions").get<std::vector<std::string>>();
     // Certificates written before the record existed have no such key.
     if (j.contains("approximation_error")) c.approximation_error = ApproximationFromJson(j.at("approximation_error"));
-    else c.approximation_error.source = "not_recorded";
+    else c.approximation_error.source = ApproximationSource::kNotRecorded;
     for (const auto& h : j.at("scale_history")) {
       if (!h.is_array() || h.size() != 2) throw InputError("certificate: key 'scale_history' holds a non-pair");
       c.scale_history.emplace_back(h[0].is_null() ? INFINITY : h[0].get<double>(),

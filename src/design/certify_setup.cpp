@@ -95,12 +95,12 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     s.rechecks.push_back(RefineSpecGrid(g));
     s.rechecks.push_back(RandomSpecSamples(g, 1000, 1));
     s.notes.push_back("the set is SPEC's grid " + g.text + " (../shared/bench/SPEC.md), not the config's uncertainty_set");
-    s.approximation.source = "spec_grid";
+    s.approximation.source = ApproximationSource::kSpecGrid;
     s.approximation.eps0 = Eigen::VectorXd::Constant(n, 0.1);
     if (!mode) mode = UncertaintyMode::kGrid;
   } else {
     UncertaintySetConfig uc = ReadUncertaintySetConfig(root["uncertainty_set"], n);
-    if (uc.eps_source == "fitted") {
+    if (uc.eps_source == ApproximationSource::kFitted) {
       ApproximationFitOptions fo;
       fo.q_min = uc.fit_q_min;
       fo.q_max = uc.fit_q_max;
@@ -115,7 +115,7 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
       s.approximation = FitApproximationError(*s.model, bases, fo);
       uc.eps0 = s.approximation.eps0;
     } else {
-      s.approximation.source = "given";
+      s.approximation.source = ApproximationSource::kGiven;
       s.approximation.eps0 = uc.eps0;
     }
     if (!mode) mode = uc.mode;
@@ -127,13 +127,13 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     if (uc.refine > 1) s.rechecks.push_back(BuildConfiguredSet(uc, n, s.model.get(), lo, hi, uc.refine, nullptr));
     if (uc.random_samples > 0)
       s.rechecks.push_back(RandomConfiguredSet(uc, n, s.model.get(), lo, hi, uc.random_samples, uc.seed));
-    if (uc.coupling_source == "model")
+    if (uc.coupling_source == CouplingSource::kModel)
       s.notes.push_back("coupling g_ij(q) from the model " + s.model->name() + " over q in " + Join(uc.q_min) + " .. " +
                         Join(uc.q_max) + "; g_ii(q) ranges over " + Join(check.g_diag_min) + " .. " +
                         Join(check.g_diag_max));
     else
       s.notes.push_back("coupling entries from the bounds given in the config");
-    if (uc.eps_source == "fitted") {
+    if (uc.eps_source == ApproximationSource::kFitted) {
       const ApproximationErrorReport& a = s.approximation;
       s.notes.push_back("approximation errors of g_ii bounded by eps0 = " + Join(a.eps0) + ", computed: " + a.method +
                         " over q in " + Join(a.q_min) + " .. " + Join(a.q_max) + " (max error on the fit grid " +

@@ -10,6 +10,8 @@
 
 namespace fzlmi::design {
 
+const char* ToString(CouplingSource s) { return s == CouplingSource::kModel ? "model" : "bounds"; }
+
 namespace {
 
 // Built with += (GCC 12's -Wrestrict misfires on "literal" + std::string&&).
@@ -39,8 +41,9 @@ UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n)
   if (node.Has("mode"))
     c.mode = node.Choice("mode", {"grid", "vertex"}) == "vertex" ? UncertaintyMode::kVertex : UncertaintyMode::kGrid;
   const io::ConfigNode coupling = node["coupling"];
-  c.coupling_source = coupling.Choice("source", {"model", "bounds"});
-  if (c.coupling_source == "model") {
+  c.coupling_source =
+      coupling.Choice("source", {"model", "bounds"}) == "model" ? CouplingSource::kModel : CouplingSource::kBounds;
+  if (c.coupling_source == CouplingSource::kModel) {
     c.q_min = coupling.Vector("q_min", n);
     c.q_max = coupling.Vector("q_max", n);
     for (int i = 0; i < n; ++i)
@@ -53,8 +56,9 @@ UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n)
     c.coupling_samples = CountKey(coupling, "samples", 3, 1, 10000);
   }
   const io::ConfigNode approx = node["approximation_error"];
-  c.eps_source = approx.Choice("source", {"given", "fitted"}, "given");
-  if (c.eps_source == "given") {
+  c.eps_source = approx.Choice("source", {"given", "fitted"}, "given") == "fitted" ? ApproximationSource::kFitted
+                                                                               : ApproximationSource::kGiven;
+  if (c.eps_source == ApproximationSource::kGiven) {
     c.eps0 = approx.Vector("eps0", n);
     for (int i = 0; i < n; ++i)
       if (c.eps0(i) < 0.0) approx["eps0"].Fail("every eps0 must be >= 0");
@@ -98,7 +102,7 @@ UncertaintySetConfig ReadUncertaintySetConfig(const io::ConfigNode& node, int n)
 long double ConfiguredSetPointCount(const UncertaintySetConfig& c, int n, int refine) {
   auto refined = [refine](int k) { return static_cast<long double>(k <= 1 ? 1 : refine * (k - 1) + 1); };
   long double points = 1.0L;
-  if (c.coupling_source == "model") {
+  if (c.coupling_source == CouplingSource::kModel) {
     for (int i = 0; i < n && i < c.q_min.size() && i < c.q_max.size(); ++i)
       if (c.q_min(i) != c.q_max(i)) points *= refined(c.coupling_samples);
   } else {
@@ -226,7 +230,7 @@ void CheckModel(const std::vector<Eigen::VectorXd>& qs, const std::vector<Eigen:
 }
 
 void NameCoordinates(LambdaSet* set, const UncertaintySetConfig& cfg, int n) {
-  if (cfg.coupling_source == "model") {
+  if (cfg.coupling_source == CouplingSource::kModel) {
     for (int i = 0; i < n; ++i) set->coordinate_names.push_back(Label("q", i + 1));
   } else {
     for (int i = 0; i < n; ++i)
@@ -234,7 +238,7 @@ void NameCoordinates(LambdaSet* set, const UncertaintySetConfig& cfg, int n) {
   }
   for (int i = 0; i < n; ++i) set->coordinate_names.push_back(Label("eps", i + 1));
   for (int i = 0; i < n; ++i) set->coordinate_names.push_back(Label("d", i + 1));
-  if (cfg.coupling_source == "bounds")
+  if (cfg.coupling_source == CouplingSource::kBounds)
     for (int i = 0; i < n; ++i) set->coordinate_names.push_back(Label("gstar", i + 1));
 }
 
@@ -260,7 +264,7 @@ LambdaSet BuildConfiguredSet(const UncertaintySetConfig& cfg, int n, const robot
   for (int i = 0; i < n; ++i) axes.push_back(UniformGrid(-cfg.eps0(i), cfg.eps0(i), Refined(cfg.eps_samples, refine)));
   for (int i = 0; i < n; ++i) axes.push_back(InverseGainAxis(g_lower(i), g_upper(i), Refined(cfg.d_samples, refine)));
   std::ostringstream desc;
-  if (cfg.coupling_source == "model") {
+  if (cfg.coupling_source == CouplingSource::kModel) {
     if (!model) throw InputError("uncertainty_set.coupling.source: model needs a robot model");
     if (model->dof() != n) throw InputError("uncertainty set: the robot has " + std::to_string(model->dof()) + " joints");
     const std::vector<Eigen::VectorXd> qs = RegionSamples(cfg, refine);
@@ -340,7 +344,7 @@ LambdaSet RandomConfiguredSet(const UncertaintySetConfig& cfg, int n, const robo
     Eigen::VectorXd eps(n), d(n);
     for (int i = 0; i < n; ++i) eps(i) = -cfg.eps0(i) + 2.0 * cfg.eps0(i) * U(gen);
     for (int i = 0; i < n; ++i) d(i) = 1.0 / g_upper(i) + (1.0 / g_lower(i) - 1.0 / g_upper(i)) * U(gen);
-    if (cfg.coupling_source == "model") {
+    if (cfg.coupling_source == CouplingSource::kModel) {
       Eigen::VectorXd q(n);
       for (int i = 0; i < n; ++i) q(i) = cfg.q_min(i) + (cfg.q_max(i) - cfg.q_min(i)) * U(gen);
       const Eigen::MatrixXd G = InverseInertia(*model, q);

@@ -52,7 +52,7 @@ TEST(CertifyCli, FittedApproximationErrorIsRecorded) {
   const CliResult r = RunCli({"certify", cfg.string(), "--condition", "sf", "--no-plots", "--out", (dir / "out").string()});
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
   const design::Certificate c = design::CertificateFromJson(Slurp(dir / "out" / "certificate.json"));
-  EXPECT_EQ(c.approximation_error.source, "fitted");
+  EXPECT_EQ(c.approximation_error.source, design::ApproximationSource::kFitted);
   ASSERT_EQ(c.approximation_error.eps0.size(), 2);
   // The paper's 3 x 3 bases cannot fit g11, g22 of the arm to 0.1 (docs/derivation.md).
   EXPECT_GT(c.approximation_error.eps0.minCoeff(), 0.1);

@@ -53,7 +53,7 @@ TEST(ApproximationFit, OneRuleIsTheChebyshevConstant) {
   const auto bases = Bases(kOneRule);
   // q1 in [0, pi] with 17 samples holds d = 0, pi/2, pi: g11 in [0.5, 1], g22 in [1, 2].
   const ApproximationErrorReport r = FitApproximationError(*arm, bases, Options(M_PI, 0.0, 0.0, 17));
-  EXPECT_EQ(r.source, "fitted");
+  EXPECT_EQ(r.source, ApproximationSource::kFitted);
   EXPECT_EQ(r.fit_points, 17);
   EXPECT_EQ(r.recheck_points, 65);
   ASSERT_EQ(r.theta.size(), 2u);
@@ -246,7 +246,7 @@ TEST(ApproximationFitConfig, FittedSourceSetsTheEpsAxis) {
   ASSERT_NE(text, PaperConfig());
   const io::Config cfg = io::Config::Parse(text, "fitted.yaml");
   const CertifySetup s = ReadCertifySetup(cfg.Root(), {});
-  ASSERT_EQ(s.approximation.source, "fitted");
+  ASSERT_EQ(s.approximation.source, ApproximationSource::kFitted);
   const Eigen::VectorXd eps0 = s.approximation.eps0;
   EXPECT_GT(eps0.minCoeff(), 0.0);
   // The set's diagonal H_ii spans exactly [-eps0_i, eps0_i].
@@ -267,7 +267,7 @@ TEST(ApproximationFitConfig, FittedSourceSetsTheEpsAxis) {
   c.approximation_error = s.approximation;
   c.P = c.P0 = c.K = c.L = Eigen::MatrixXd::Identity(2, 2);
   const Certificate back = CertificateFromJson(CertificateToJson(c));
-  EXPECT_EQ(back.approximation_error.source, "fitted");
+  EXPECT_EQ(back.approximation_error.source, ApproximationSource::kFitted);
   EXPECT_EQ(back.approximation_error.eps0, eps0);
   EXPECT_EQ(back.approximation_error.theta[1], s.approximation.theta[1]);
   EXPECT_EQ(back.approximation_error.worst_q[0], s.approximation.worst_q[0]);

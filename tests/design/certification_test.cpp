@@ -117,7 +117,7 @@ TEST(ClosedForm, OneJointSynthesisWithoutCouplingHasUnboundedScale) {
 
 UncertaintySetConfig BoundsConfig(int samples) {
   UncertaintySetConfig cfg;
-  cfg.coupling_source = "bounds";
+  cfg.coupling_source = CouplingSource::kBounds;
   cfg.h_min = -0.4;
   cfg.h_max = 0.3;
   cfg.coupling_samples = samples;
@@ -148,7 +148,7 @@ TEST(VertexMode, AgreesWithADenseGridOnABox) {
   // Synthesis: the same t* on the vertices and on a dense grid of the box (one joint, so
   // that the dense problem stays small: eps x d x g* on 5 x 5 x 5 points).
   UncertaintySetConfig one;
-  one.coupling_source = "bounds";
+  one.coupling_source = CouplingSource::kBounds;
   one.eps0 = Eigen::VectorXd::Constant(1, 0.2);
   one.eps_samples = 5;
   one.d_samples = 5;
@@ -178,7 +178,7 @@ std::unique_ptr<robot::Manipulator> PaperArm() {
 
 UncertaintySetConfig ModelConfig() {
   UncertaintySetConfig cfg;
-  cfg.coupling_source = "model";
+  cfg.coupling_source = CouplingSource::kModel;
   cfg.q_min = Eigen::Vector2d(0.0, 0.0);
   cfg.q_max = Eigen::Vector2d(M_PI, 0.0);
   cfg.coupling_samples = 9;

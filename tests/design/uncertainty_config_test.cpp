@@ -22,7 +22,7 @@ std::unique_ptr<robot::Manipulator> PaperArm() {
 
 UncertaintySetConfig ModelConfig() {
   UncertaintySetConfig cfg;
-  cfg.coupling_source = "model";
+  cfg.coupling_source = CouplingSource::kModel;
   cfg.q_min = Eigen::Vector2d(0.0, 0.0);
   cfg.q_max = Eigen::Vector2d(M_PI, 0.0);
   cfg.coupling_samples = 9;
@@ -32,7 +32,7 @@ UncertaintySetConfig ModelConfig() {
 
 UncertaintySetConfig BoundsConfig() {
   UncertaintySetConfig cfg;
-  cfg.coupling_source = "bounds";
+  cfg.coupling_source = CouplingSource::kBounds;
   cfg.h_min = -1.0;
   cfg.h_max = 1.0;
   cfg.coupling_samples = 3;
@@ -159,7 +159,7 @@ TEST(ConfiguredSet, PointCountIsKnownUpFrontAndBounded) {
     for (int refine : {1, 2}) {
       const LambdaSet s = BuildConfiguredSet(cfg, 2, arm.get(), kLower, kUpper, refine, nullptr);
       EXPECT_EQ(ConfiguredSetPointCount(cfg, 2, refine), static_cast<long double>(s.points.size()))
-          << cfg.coupling_source << " refine " << refine;
+          << ToString(cfg.coupling_source) << " refine " << refine;
     }
   }
   const std::string big =

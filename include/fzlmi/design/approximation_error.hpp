@@ -14,14 +14,19 @@ FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
+/// Where eps0 came from: given (eps0 from the config), fitted (FitApproximationError), spec_grid
+/// (SPEC's [-0.1, 0.1]), not_recorded (read from a certificate.json older than the record).
+enum class ApproximationSource { kGiven, kFitted, kSpecGrid, kNotRecorded };
+const char* ToString(ApproximationSource s);  ///< given | fitted | spec_grid | not_recorded
+/// InputError "WHAT: expected given, fitted, spec_grid or not_recorded, got 'TEXT'" otherwise.
+ApproximationSource ParseApproximationSource(const std::string& text, const std::string& what);
+
 /// Where eps0 came from and, for a fitted one, what the fit found, per joint.
 /// Unknown in certificates written before this record existed (source "not_recorded").
 struct ApproximationErrorReport {
-  /// given (eps0 from the config), fitted (FitApproximationError), spec_grid (SPEC's
-  /// [-0.1, 0.1]), not_recorded (read from an older certificate.json).
-  std::string source = "given";
+  ApproximationSource source = ApproximationSource::kGiven;
   Eigen::VectorXd eps0;  ///< the bound the set uses
-  // The rest only for source == "fitted".
+  // The rest only for source kFitted.
   std::string method;            ///< how it was computed, in words
   std::string theta_g_bound;     ///< elementwise | frobenius
   Eigen::VectorXd q_min, q_max;  ///< the region

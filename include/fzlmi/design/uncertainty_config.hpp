@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/design/approximation_error.hpp"
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/io/config.hpp"
@@ -37,15 +38,20 @@ FZLMI_PUBLIC_BEGIN
 
 namespace fzlmi::design {
 
+/// Where the coupling entries' ranges come from: the robot model over q_min..q_max, or the
+/// config's h_min/h_max (uncertainty_set.coupling.source).
+enum class CouplingSource { kModel, kBounds };
+const char* ToString(CouplingSource s);  ///< model | bounds
+
 struct UncertaintySetConfig {
   std::optional<UncertaintyMode> mode;  ///< not written: vertex for sf and obd, grid for ob57
-  std::string coupling_source = "model";
+  CouplingSource coupling_source = CouplingSource::kModel;
   Eigen::VectorXd q_min, q_max;
   int coupling_samples = 9;
   double h_min = 0.0, h_max = 0.0;  ///< bounds source
-  /// given: eps0 from the config; fitted: eps0 filled in by FitApproximationError over
-  /// the fit region (ReadCertifySetup does it; approximation_fit.hpp).
-  std::string eps_source = "given";
+  /// kGiven: eps0 from the config; kFitted: eps0 filled in by FitApproximationError over
+  /// the fit region (ReadCertifySetup does it; approximation_fit.hpp). No other value.
+  ApproximationSource eps_source = ApproximationSource::kGiven;
   Eigen::VectorXd eps0;
   Eigen::VectorXd fit_q_min, fit_q_max;  ///< fitted: the region Omega_g of q
   int fit_samples = 17;                  ///< fitted: samples per joint of the fit grid
