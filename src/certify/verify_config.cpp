@@ -89,7 +89,7 @@ VerifySettings ReadVerifySettings(const io::Config& config, const sim::Scenario&
                                                                                    : BoundForms::kCorrected;
   if (auto d = v.Find("diagnostic_stride")) {
     const long long k = d->AsInteger();
-    if (k < 1 || k > 1000000000) d->Fail("must be >= 1");
+    if (k < 1 || k > 1000000000) d->Fail("must be an integer in [1, 1000000000]");
     s.diagnostic_stride = static_cast<int>(k);
   }
   auto& o = s.sampling;

@@ -22,8 +22,9 @@ RunMetrics<N>::RunMetrics(int n, double tail_start, double velocity_error_start)
 template <int N>
 void RunMetrics<N>::OnSample(const ClosedLoopSample<N>& s) {
   const int n = static_cast<int>(max_abs_u.size());
-  // Left-rectangle weights: the interval since the previous sample belongs to that sample's
-  // value, so the mean is over [tail_start, t_last] whatever the step sizes.
+  // Right-rectangle weights: the interval since the previous sample is weighted by this
+  // sample's value, so the mean is over [the first sample at or after tail_start, t_last]
+  // whatever the step sizes (the same as [tail_start, t_last] when a sample falls on it).
   const double w = prev_t_ >= 0 ? s.t - prev_t_ : 0.0;
   for (int i = 0; i < n; ++i) {
     const double e = s.e(2 * i);

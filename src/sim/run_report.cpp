@@ -47,11 +47,11 @@ std::string RunSummaryJson(const Scenario& sc, const ClosedLoop<2>& loop, const 
   j["diverged"] = sum.diverged();
   j["t_final"] = sum.t_final;
   j["message"] = sum.message;
-  j["tail_window_s"] = {sim.options.t_end / 2, sim.options.t_end};
+  j["tail_window_s"] = {m.tail_start(), sim.options.t_end};  // the metrics' own windows
   j["tail_max_abs_error"] = Vec(m.tail_max_abs_error);
   j["tail_rms_error"] = Vec(m.tail_rms_error);
   j["max_abs_u"] = Vec(m.max_abs_u);
-  j["velocity_error_window_start_s"] = 1.0;
+  j["velocity_error_window_start_s"] = m.velocity_error_start();
   j["max_abs_velocity_estimation_error"] = Vec(m.max_abs_velocity_estimation_error);
   j["final_norm_theta_f"] = m.final_norm_theta_f;
   j["final_norm_theta_g"] = m.final_norm_theta_g;

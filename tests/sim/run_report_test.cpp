@@ -43,6 +43,17 @@ Report RunAndReport(const Scenario& sc, const std::string& config_file = "some/d
 std::vector<double> Numbers(const nlohmann::ordered_json& a) { return a.get<std::vector<double>>(); }
 std::vector<double> Numbers(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
+// The windows written are the ones the metrics were measured over, not a convention.
+TEST(RunSummaryJson, WindowsAreTheMetricsOwn) {
+  const Scenario sc = ShortPaper();
+  auto built = BuildScenario(sc);
+  RunMetrics<2> m(2, 0.015, 0.004);
+  const SimulationSummary sum = Simulate<2>(*built.loop, built.y0, sc.simulation.options, {&m});
+  const auto j = nlohmann::ordered_json::parse(RunSummaryJson(sc, *built.loop, sum, m, "x.yaml"));
+  EXPECT_EQ(Numbers(j["tail_window_s"]), (std::vector<double>{0.015, 0.02}));
+  EXPECT_EQ(j["velocity_error_window_start_s"].get<double>(), 0.004);
+}
+
 TEST(RunSummaryJson, PaperRegulationRun) {
   const Scenario sc = ShortPaper();
   const Report r = RunAndReport(sc);

@@ -21,6 +21,8 @@ class RunMetrics final : public SampleObserver<N> {
   /// `tail_start`: start of the tail window (the "second half": t_end / 2);
   /// `velocity_error_start`: start of the observer's window (1 s).
   RunMetrics(int n, double tail_start, double velocity_error_start);
+  double tail_start() const { return tail_start_; }
+  double velocity_error_start() const { return vel_start_; }
   void OnSample(const ClosedLoopSample<N>& s) override;
 
   Eigen::VectorXd tail_max_abs_error;  ///< per joint, max |q_r,i - q_i| for t >= tail_start
