@@ -85,7 +85,7 @@ int RunExport(const ExportArgs& a) {
   try {
     grid = design::ParseGridSpec(a.grid);
   } catch (const InputError& e) {
-    throw InputError(std::string("flag --grid: ") + e.what());
+    throw InputError(std::string("--grid: ") + e.what());
   }
   const design::LambdaSet set = design::MakeSpecGrid(grid);
   design::Gains gains = design::Gains::Paper(set.n);

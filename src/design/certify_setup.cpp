@@ -87,7 +87,12 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
   if (!flags.mode.empty()) mode = ParseUncertaintyMode(flags.mode, "--mode");
   if (!flags.grid.empty()) {
     root.Skip("uncertainty_set");
-    const GridSpec g = ParseGridSpec(flags.grid);
+    GridSpec g;
+    try {
+      g = ParseGridSpec(flags.grid);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--grid: ") + e.what());  // name the flag the text came from
+    }
     s.set = MakeSpecGrid(g);
     if (s.set.n != n)
       throw InputError("--grid " + flags.grid + " has " + std::to_string(s.set.n) + " joints, the robot " +

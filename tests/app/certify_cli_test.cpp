@@ -117,7 +117,7 @@ TEST(CertifyCli, BadInputsExitTwoAndWriteNothing) {
   };
   const std::vector<Case> cases = {
       {{"--condition", "ob55"}, "", "", "--condition: expected ob_envelope, sf_envelope, sf, ob57 or obd, got 'ob55'"},
-      {{"--grid", "paper:9,3"}, "", "", "grid 'paper:9,3'"},
+      {{"--grid", "paper:9,3"}, "", "", "--grid: grid 'paper:9,3'"},
       {{"--mode", "box"}, "", "", "--mode: expected grid or vertex, got 'box'"},
       {{"--scale", "-1"}, "", "", "--scale"},
       {{"--route", "guess"}, "", "", "--route: expected synthesis or lyapunov, got 'guess'"},
