@@ -67,6 +67,7 @@ double CertifiedClaims::TransientTime(const Eigen::VectorXd& z0) const {
 }
 
 double Ratio(double observed, double bound) {
+  if (std::isnan(observed)) return observed;  // stays NaN: Record counts it as a violation
   if (bound > 0.0) return observed / bound;
   return observed > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
 }
@@ -79,7 +80,9 @@ RunChecker::RunChecker(const CertifiedClaims& claims, const Eigen::VectorXd& z0)
 void RunChecker::Record(CheckKind k, double ratio, double t) {
   auto& w = worst_[static_cast<size_t>(k)];
   ++w.samples;
-  if (ratio > 1.0 + claims_.tolerance) ++w.violations;
+  // A NaN sample (a state that is no number) does not satisfy the bound: a violation, as in
+  // EnvelopeRunChecker::Record.
+  if (!(ratio <= 1.0 + claims_.tolerance)) ++w.violations;
   // Strictly greater: the first time the worst ratio is reached is kept.
   if (ratio > w.ratio) {
     w.ratio = ratio;

@@ -76,6 +76,18 @@ TEST(Checks, NothingViolatedOnAGoodRun) {
   EXPECT_EQ(w[0].samples, 10);
 }
 
+TEST(Checks, ANaNSampleIsAViolation) {
+  RunChecker rc(Claims(), Eigen::Vector2d(1.0, 0.0));
+  rc.Observe(Good(0.0));
+  EXPECT_FALSE(rc.violated());
+  CheckSample s = Good(0.1);
+  s.e_norm = std::numeric_limits<double>::quiet_NaN();
+  rc.Observe(s);
+  EXPECT_TRUE(rc.violated());
+  EXPECT_EQ(rc.worst()[static_cast<int>(CheckKind::kErrorUltimate)].violations, 1);
+  EXPECT_EQ(rc.worst()[static_cast<int>(CheckKind::kInputBound)].violations, 0);
+}
+
 TEST(Checks, EachViolationIsCaughtWithItsTime) {
   for (int k = 0; k < kCheckCount; ++k) {
     RunChecker rc(Claims(), Eigen::Vector2d(1.0, 0.0));
