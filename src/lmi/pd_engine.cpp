@@ -952,7 +952,6 @@ double PdEngine::BlockLogDet(int b) {
 
 CentreOutcome PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<double>& weights, int max_steps,
                                int* iterations) {
-  auto fail = [](SolverStatus status, std::string message) { return CentreOutcome{status, std::move(message)}; };
   barrier_weights_ = &weights;
   const int nb = static_cast<int>(L.blocks.size());
   auto phi = [&](bool* feasible) {
@@ -970,12 +969,12 @@ CentreOutcome PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<dou
     return s;
   };
   bool feas = false;
-  if (!SetSlackFromX()) return fail(SolverStatus::kNumericalFailure, "the starting point is not strictly feasible");
+  if (!SetSlackFromX()) return CentreOutcome{SolverStatus::kNumericalFailure, "the starting point is not strictly feasible"};
   double f = phi(&feas);
   Eigen::VectorXd x0(L.m), g(L.m);
   for (int step = 0; step < max_steps; ++step) {
     ++*iterations;
-    if (!FactorBlocks(true)) return fail(SolverStatus::kNumericalFailure, "lost strict feasibility");
+    if (!FactorBlocks(true)) return CentreOutcome{SolverStatus::kNumericalFailure, "lost strict feasibility"};
     // Gradient: lin_i - sum_b w_b <F_i, Z_b^-1>.
     const int K = chunks_.count();
     const int m = L.m;
@@ -994,7 +993,7 @@ CentreOutcome PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<dou
     }
     for (int i : L.unused_vars) g[i] = 0.0;
     bool reg = false;
-    if (!schur_.Factor(&reg)) return fail(SolverStatus::kNumericalFailure, "the barrier Hessian could not be factorised");
+    if (!schur_.Factor(&reg)) return CentreOutcome{SolverStatus::kNumericalFailure, "the barrier Hessian could not be factorised"};
     rhs_ = -g;
     schur_.Solve(rhs_, &dx_);
     const double dec2 = -g.dot(dx_);
@@ -1025,14 +1024,14 @@ CentreOutcome PdEngine::Centre(const Eigen::VectorXd& lin, const std::vector<dou
       Measure();
       if (dec2 / 2.0 <= 1e-8 * std::max(1.0, std::abs(f)))
         return {SolverStatus::kOptimal, "no decrease at machine precision: the centre to working accuracy"};
-      return fail(SolverStatus::kNumericalFailure, "the line search found no decrease");
+      return CentreOutcome{SolverStatus::kNumericalFailure, "the line search found no decrease"};
     }
     if (!x.allFinite() || x.lpNorm<Eigen::Infinity>() > 1e15)
-      return fail(SolverStatus::kUnbounded,
-                  "the iterates diverge: the barrier has no minimiser (unbounded set or objective)");
+      return CentreOutcome{SolverStatus::kUnbounded,
+                          "the iterates diverge: the barrier has no minimiser (unbounded set or objective)"};
   }
   Measure();
-  return fail(SolverStatus::kIterationLimit, "Newton step limit reached");
+  return CentreOutcome{SolverStatus::kIterationLimit, "Newton step limit reached"};
 }
 
 }  // namespace fzlmi::lmi::internal
