@@ -49,7 +49,7 @@ TEST(MaxSampleError, LargestResidualAndWhere) {
   EXPECT_EQ(where, 0);
 }
 
-TEST(MinimaxFit, FreeConstantFitsAreTheMidRanges) {
+TEST(SolveMinimaxFit, FreeConstantFitsAreTheMidRanges) {
   // Joint 1: y in {0, 2} -> theta 1, error 1. Joint 2: y in {0, 1, 4} -> theta 2, error 2.
   const std::vector<FitSamples> s = {ConstantFit({0, 2}), ConstantFit({0, 1, 4})};
   for (int i = 0; i < 2; ++i) {
@@ -68,7 +68,7 @@ TEST(MinimaxFit, FreeConstantFitsAreTheMidRanges) {
   EXPECT_NEAR(w.theta[1](0), 2.0, 1e-6);
 }
 
-TEST(MinimaxFit, TheFreeBoundHoldsEveryElement) {
+TEST(SolveMinimaxFit, TheFreeBoundHoldsEveryElement) {
   FitSetSpec tight = Free();
   tight.free_bound = 0.5;
   const FitSolution f = SolveMinimaxFit({ConstantFit({0, 2})}, tight, {});
@@ -76,7 +76,7 @@ TEST(MinimaxFit, TheFreeBoundHoldsEveryElement) {
   EXPECT_NEAR(f.theta[0](0), 0.5, 1e-6);  // as close to the mid-range 1 as allowed
 }
 
-TEST(MinimaxFit, ABallThatBindsByHand) {
+TEST(SolveMinimaxFit, ABallThatBindsByHand) {
   // min max(|t1|, |2 - t1|, |t2|, |4 - t2|) over t1^2 + t2^2 <= 1: t = (0, 1), value 3
   // (4 - t2 >= 3 on the disc, with equality only at (0, 1)).
   const std::vector<FitSamples> s = {ConstantFit({0, 2}), ConstantFit({0, 4})};
@@ -92,7 +92,7 @@ TEST(MinimaxFit, ABallThatBindsByHand) {
   EXPECT_EQ(b.radius, 1.0);
 }
 
-TEST(MinimaxFit, BoxesBindPerJoint) {
+TEST(SolveMinimaxFit, BoxesBindPerJoint) {
   const std::vector<FitSamples> s = {ConstantFit({0, 2}), ConstantFit({0, 4})};
   FitSetSpec box;
   box.set = FitSet::kBox;
@@ -198,7 +198,7 @@ TEST(LpBlocks, DiagonalEntriesGoToTheirVariableAndSort) {
   EXPECT_FALSE(b.coefficients[0].IsDense());
 }
 
-TEST(MinimaxFit, RefusesBadSetsAndWeightsWithAReason) {
+TEST(SolveMinimaxFit, RefusesBadSetsAndWeightsWithAReason) {
   const std::vector<FitSamples> s = {ConstantFit({0, 2}), ConstantFit({0, 4})};
   FitSetSpec ball;
   ball.set = FitSet::kBall;
