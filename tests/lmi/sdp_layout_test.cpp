@@ -221,6 +221,24 @@ TEST(SdpLayout, ARepeatedEntryKeepsItsLastValueInBothStorages) {
   EXPECT_EQ(sparse.sp_col, (std::vector<int>{0}));
 }
 
+// On a diagonal (LP) block repeated entries add up instead: what the fits' LP rows rely on
+// (design/minimax_fit's AddDiagonalEntry "adds v" by appending an entry).
+TEST(SdpLayout, RepeatedDiagonalEntriesOfAnLpBlockAddUp) {
+  SdpProblem p;
+  p.num_vars = 1;
+  p.c = Eigen::VectorXd::Ones(1);
+  SdpBlock b;
+  b.size = 2;
+  b.diagonal = true;
+  b.coefficients.push_back(Entries(0, {{0, 0, 1.0}, {0, 0, 0.5}}));
+  b.coefficients.push_back(Entries(1, {{1, 1, 2.0}, {1, 1, 3.0}}));
+  p.blocks = {b};
+  const SdpLayout L = BuildLayout(p, false);
+  ExpectNear(L.coef, {0, 5}, 0);
+  ExpectNear(L.f0, {1.5, 0}, 0);
+  EXPECT_DOUBLE_EQ(CoefNorm2(L, L.blocks[0], 0), 25.0);
+}
+
 TEST(SdpLayout, AnAllZeroCoefficientCountsAsUnused) {
   SdpProblem p;
   p.num_vars = 2;
