@@ -211,6 +211,8 @@ int RunVerify(const VerifyFlags& f) {
   if (std::filesystem::is_directory(f.input))
     throw InputError(f.input + ": is a folder, not a certificate or a config");
   const std::string text = Slurp(f.input);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(f.input + ": is empty: expected certificate.json or a config");
   const bool certificate_given = LooksLikeJson(text);
   std::string config_file;
   if (certificate_given) {

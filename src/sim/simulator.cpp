@@ -48,6 +48,9 @@ bool SimulationOptions::IsValid(std::string* why, std::string* field) const {
   if (!std::isfinite(output_dt) || output_dt < 0.0) return fail("output_dt", "output_dt must be >= 0");
   if (dt > t_end) return fail("dt", "dt must not exceed t_end");
   if (dt_min > dt_max) return fail("dt_min", "dt_min must not exceed dt_max");
+  // dopri5's first step is dt: one below the smallest step it may take could never be taken.
+  if (integrator == IntegratorKind::kDopri5 && dt < dt_min)
+    return fail("dt", "dt = " + Num(dt) + " is below dt_min = " + Num(dt_min) + " (dopri5's first step is dt)");
   if (max_steps < 1 || max_steps > kMaxMaxSteps)
     return fail("max_steps", "max_steps must be in [1, " + Num(static_cast<double>(kMaxMaxSteps)) + "], got " +
                                  std::to_string(max_steps));

@@ -34,6 +34,22 @@ TEST(SimulatorLimits, TolerancesHaveAFloor) {
   EXPECT_TRUE(o.IsValid(&why, &field)) << why;
 }
 
+TEST(SimulatorLimits, Dopri5sFirstStepIsNotBelowTheMinimumStep) {
+  SimulationOptions o;
+  std::string why, field;
+  o.integrator = IntegratorKind::kDopri5;
+  o.dt_min = 1e-6;
+  o.dt = 1e-7;
+  EXPECT_FALSE(o.IsValid(&why, &field));
+  EXPECT_EQ(field, "dt");
+  EXPECT_EQ(why, "dt = 1e-07 is below dt_min = 1e-06 (dopri5's first step is dt)");
+  o.dt = 1e-6;
+  EXPECT_TRUE(o.IsValid(&why, &field)) << why;
+  o.integrator = IntegratorKind::kRk4;  // RK4 has no minimum step
+  o.dt = 1e-7;
+  EXPECT_TRUE(o.IsValid(&why, &field)) << why;
+}
+
 TEST(SimulatorLimits, MaxStepsIsBounded) {
   SimulationOptions o;
   std::string why, field;
@@ -120,6 +136,7 @@ TEST(SimulatorLimits, Dopri5StopsWithAStatusBelowTheMinimumStep) {
   o.t_end = 1.0;
   o.rtol = o.atol = SimulationOptions::kMinTolerance;
   o.dt_min = 1e-3;
+  o.dt = 1e-3;  // the first step may not be below dt_min
   const SimulationSummary sum = Simulate<2>(*built.loop, built.y0, o, {});
   EXPECT_EQ(sum.termination, Termination::kStepSizeTooSmall);
   EXPECT_LT(sum.t_final, 1.0);
