@@ -33,11 +33,11 @@ const char* ToString(Verdict v) {
   return "?";
 }
 
-Verdict ParseVerdict(const std::string& text) {
+Verdict ParseVerdict(const std::string& text, const std::string& what) {
   if (text == "certified") return Verdict::kCertified;
   if (text == "not_certified") return Verdict::kNotCertified;
   if (text == "scaled_diagnostic") return Verdict::kScaledDiagnostic;
-  throw InputError("verdict '" + text + "': expected certified, not_certified or scaled_diagnostic");
+  throw InputError(what + ": expected certified, not_certified or scaled_diagnostic, got '" + text + "'");
 }
 
 const char* ToString(EnvelopeLoop l) { return l == EnvelopeLoop::kObserver ? "observer" : "state_feedback"; }

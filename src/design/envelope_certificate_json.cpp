@@ -300,7 +300,7 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
   if (GetString(j, "kind", name) != kEnvelopeCertificateKind)
     throw InputError(name + ": key 'kind': not an envelope certificate");
   design::EnvelopeCertificate c;
-  c.verdict = design::ParseVerdict(GetString(j, "status", name));
+  c.verdict = design::ParseVerdict(GetString(j, "status", name), name + ": key 'status'");
   for (const auto& r : GetArray(j, "reasons", name)) {
     if (!r.is_string()) throw InputError(name + ": key 'reasons': expected strings");
     c.reasons.push_back(r.get<std::string>());
@@ -393,6 +393,16 @@ design::EnvelopeCertificate EnvelopeCertificateFromJson(const std::string& text,
     c.fits = fits;
   }
   c.lmi_solves = GetInt(j, "lmi_solves", name);
+  // (alpha, objective) per solve, as written (null: not finite); the record of the search.
+  if (j.contains("alpha_history")) {  // absent in certificates older than the record
+    for (const json& h : GetArray(j, "alpha_history", name)) {
+      if (!h.is_array() || h.size() != 2)
+        throw InputError(name + ": key 'alpha_history': expected a list of [alpha, objective] pairs");
+      const json pair = {{"alpha", h[0]}, {"objective", h[1]}};
+      c.alpha_history.emplace_back(GetNumberOrInf(pair, "alpha", name + ": alpha_history"),
+                                   GetNumberOrInf(pair, "objective", name + ": alpha_history"));
+    }
+  }
   return c;
 }
 

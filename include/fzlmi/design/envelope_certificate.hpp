@@ -43,7 +43,7 @@ enum class Verdict {
 };
 const char* ToString(Verdict v);
 /// "certified" | "not_certified" | "scaled_diagnostic"; InputError otherwise.
-Verdict ParseVerdict(const std::string& text);
+Verdict ParseVerdict(const std::string& text, const std::string& what = "verdict");
 
 /// Which loop the certificate is about.
 enum class EnvelopeLoop {
