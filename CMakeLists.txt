@@ -50,6 +50,21 @@ find_library(FLINT_LIBRARY flint REQUIRED)
 # fzlmi_internal calls their inline functions directly, so its users link them by name.
 find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(MPFR_LIBRARY mpfr REQUIRED)
+# URDF: urdfdom parses robot descriptions (robot/urdf_chain), tinyxml2 gives the line of an
+# element for error messages (urdfdom reports none). Both linked PRIVATE.
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+# KDL and kdl_parser: the tests' independent oracle for the chain dynamics, never linked by the
+# library. kdl_parser's pkg-config file requires ROS packages Debian does not ship as .pc
+# files, so it is found by name.
+pkg_check_modules(OROCOS_KDL IMPORTED_TARGET orocos-kdl)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
+find_library(KDL_PARSER_LIBRARY kdl_parser)
+if(OROCOS_KDL_FOUND AND KDL_PARSER_INCLUDE_DIR AND KDL_PARSER_LIBRARY)
+  add_library(fzlmi_kdl_oracle INTERFACE)
+  target_include_directories(fzlmi_kdl_oracle INTERFACE ${KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(fzlmi_kdl_oracle INTERFACE ${KDL_PARSER_LIBRARY} PkgConfig::OROCOS_KDL)
+endif()
 
 # ---- warnings and sanitizers for the project's own code ----
 add_library(fzlmi_warnings INTERFACE)
@@ -100,7 +115,7 @@ endif()
 # what they test is what ships).
 file(GLOB_RECURSE FZLMI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 set(FZLMI_PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt PkgConfig::IPOPT
-    ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${ARB_LIBRARY} ${FLINT_LIBRARY} OpenSSL::Crypto Threads::Threads)
+    ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${ARB_LIBRARY} ${FLINT_LIBRARY} OpenSSL::Crypto PkgConfig::URDFDOM PkgConfig::TINYXML2 Threads::Threads)
 add_library(fzlmi_objects OBJECT ${FZLMI_SOURCES})
 set_target_properties(fzlmi_objects PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
                                                VISIBILITY_INLINES_HIDDEN ON)

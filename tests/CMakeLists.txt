@@ -30,6 +30,16 @@ foreach(src ${FZLMI_TEST_SOURCES})
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# The KDL oracle (KDL and kdl_parser, tests only) for the chain-dynamics tests.
+if(TARGET fzlmi_kdl_oracle)
+  foreach(target test_robot_chain_kdl)
+    if(TARGET ${target})
+      target_link_libraries(${target} PRIVATE fzlmi_kdl_oracle)
+      target_compile_definitions(${target} PRIVATE FZLMI_HAVE_KDL=1)
+    endif()
+  endforeach()
+endif()
+
 # Script-driven tests (shell), one per tests/<module>/*.cmake-test.sh is not used;
 # scripted end-to-end checks are added here by name.
 add_test(NAME package_find_package
