@@ -84,6 +84,8 @@ ConfigNode::ConfigNode(std::shared_ptr<internal::ConfigDocument> doc,
 
 std::string ConfigNode::Where() const { return MarkString(doc_->name, node_->node.Mark()); }
 
+const std::string& ConfigNode::Source() const { return doc_->name; }
+
 void ConfigNode::Fail(const std::string& message) const {
   if (path_.empty()) throw InputError(Where() + ": " + message);
   throw InputError(Where() + ": key '" + path_ + "': " + message);

@@ -1,5 +1,9 @@
 #include "fzlmi/io/robot_config.hpp"
 
+#include <filesystem>
+
+#include "fzlmi/robot/urdf_chain.hpp"
+
 namespace fzlmi::io {
 namespace {
 
@@ -24,7 +28,11 @@ Eigen::Vector2d Pair(const ConfigNode& node, const std::string& key, const Eigen
 robot::TwoLinkArmOptions ReadTwoLinkArmOptions(const ConfigNode& robot) {
   if (!robot.IsMap()) robot.Fail("expected a map");
   robot::TwoLinkArmOptions o;
-  robot.Choice("model", {"two_link"}, "two_link");
+  if (robot.Choice("model", {"two_link", "urdf"}, "two_link") == "urdf") {
+    const robot::SerialArmOptions arm = ReadSerialArmOptions(robot);
+    robot["model"].Fail("'urdf' (" + arm.chain.name + ", " + std::to_string(arm.chain.dof()) +
+                        " joints): this command runs the two-link arm of section 5 only (model: two_link, n = 2)");
+  }
   o.variant = robot.Choice("variant", {"lagrangian", "paper"}, "lagrangian") == "paper"
                   ? robot::TwoLinkVariant::kPaper
                   : robot::TwoLinkVariant::kLagrangian;
@@ -51,11 +59,46 @@ robot::TwoLinkArmOptions ReadTwoLinkArmOptions(const ConfigNode& robot) {
   return o;
 }
 
+robot::SerialArmOptions ReadSerialArmOptions(const ConfigNode& robot) {
+  if (!robot.IsMap()) robot.Fail("expected a map");
+  if (robot.Choice("model", {"two_link", "urdf"}, "two_link") != "urdf") robot["model"].Fail("expected urdf");
+  const ConfigNode file = robot["file"];
+  const std::string name = file.AsString();
+  if (name.empty()) file.Fail("expected the path of a URDF file");
+  namespace fs = std::filesystem;
+  fs::path path(name);
+  if (path.is_relative()) path = fs::path(robot.Source()).parent_path() / path;
+  const std::string base = robot.String("base_link");
+  const std::string tip = robot.String("tip_link");
+  robot::SerialArmOptions o;
+  o.chain = robot::ReadUrdfChain(path.lexically_normal().string(), base, tip);
+  if (auto g = robot.Find("gravity")) {
+    if (g->IsList()) {
+      o.chain.gravity = g->AsVector(3);
+    } else {
+      const double magnitude = g->AsNumber();
+      if (magnitude < 0) g->Fail("must be >= 0 (the magnitude along -z of the base link), or [gx, gy, gz]");
+      o.chain.gravity = Eigen::Vector3d(0.0, 0.0, -magnitude);
+    }
+  } else {
+    o.chain.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  }
+  if (auto td = robot.Find("tau_d")) {
+    if (!td->IsMap()) td->Fail("expected a map with sign_smoothing (the friction coefficients are the URDF's)");
+    o.sign_smoothing = td->Positive("sign_smoothing", 0.0, /*strict=*/false);
+  }
+  std::string why;
+  if (!o.IsValid(&why)) robot.Fail(why);
+  return o;
+}
+
 std::shared_ptr<robot::TwoLinkArm> ReadTwoLinkArm(const ConfigNode& robot) {
   return std::make_shared<robot::TwoLinkArm>(ReadTwoLinkArmOptions(robot));
 }
 
 std::unique_ptr<robot::Manipulator> ReadManipulator(const ConfigNode& robot) {
+  if (robot.IsMap() && robot.Choice("model", {"two_link", "urdf"}, "two_link") == "urdf")
+    return std::make_unique<robot::SerialArm>(ReadSerialArmOptions(robot));
   return std::make_unique<robot::DynamicManipulator<2>>(ReadTwoLinkArm(robot));
 }
 

@@ -32,6 +32,9 @@ class ConfigNode {
   const std::string& path() const { return path_; }
   /// "FILE:LINE:COL" of this node.
   std::string Where() const;
+  /// The FILE of Where(): the path the config was loaded from (Config::Load), or the name
+  /// given to Config::Parse. Files a config names are relative to its directory.
+  const std::string& Source() const;
   /// Throws InputError "WHERE: key 'PATH': message".
   [[noreturn]] void Fail(const std::string& message) const;
 
