@@ -97,6 +97,18 @@ XmlIndex IndexXml(const std::string& xml, const std::string& file) {
       }
     }
   }
+  // One tree: one link without a parent joint (urdfdom refuses more, without saying which).
+  std::string root;
+  for (const auto& [link, line] : ix.link_line) {
+    if (ix.parent_joint.count(link)) continue;
+    if (root.empty()) {
+      root = link;
+      continue;
+    }
+    const std::string second = ix.link_line.at(root) > line ? root : link, first = second == root ? link : root;
+    Fail(file, ix.link_line.at(second), Element("link", second),
+         "no joint has this link as its child, nor link '" + first + "': a URDF robot is one tree with one root link");
+  }
   return ix;
 }
 

@@ -220,6 +220,14 @@ TEST(UrdfChainErrors, NoChainBetweenTheLinks) {
   EXPECT_THAT(e, HasSubstr("no chain from base link 'b'"));
 }
 
+TEST(UrdfChainErrors, TwoRootLinks) {
+  const std::string xml = Robot(Joint("j1", "continuous", "base", "b") + Link("b") + "\n  <link name=\"loose\"/>");
+  const std::string e = Error(xml);
+  ExpectOneLine(e);
+  EXPECT_THAT(e, HasSubstr("bad.urdf:" + std::to_string(LineOf(xml, "<link name=\"loose\"")) + ": <link name='loose'>"));
+  EXPECT_THAT(e, HasSubstr("one root link"));
+}
+
 TEST(UrdfChainErrors, UnknownBaseOrTipLink) {
   EXPECT_THAT(Error(kGood, "nowhere", "b"), HasSubstr("no link 'nowhere' (base_link)"));
   EXPECT_THAT(Error(kGood, "base", "nowhere"), HasSubstr("no link 'nowhere' (tip_link)"));
