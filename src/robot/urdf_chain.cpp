@@ -88,14 +88,24 @@ XmlIndex IndexXml(const std::string& xml, const std::string& file) {
   std::map<std::string, std::string> parent_link;
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
     parent_link[e->FirstChildElement("child")->Attribute("link")] = e->FirstChildElement("parent")->Attribute("link");
+  // Each link is walked up once (0: not seen, 1: on the current walk, 2: reaches a root), so a
+  // long chain costs linear time.
+  std::map<std::string, int> state;
   for (const auto& [start, unused] : parent_link) {
-    std::set<std::string> seen{start};
-    for (auto it = parent_link.find(start); it != parent_link.end(); it = parent_link.find(it->second)) {
-      if (!seen.insert(it->second).second) {
-        const std::string j = ix.parent_joint[start];
-        Fail(file, ix.joint_line[j], Element("joint", j), "closes a kinematic loop through link '" + it->second + "'");
-      }
+    std::vector<std::string> walk;
+    std::string l = start;
+    while (state[l] == 0) {
+      state[l] = 1;
+      walk.push_back(l);
+      const auto it = parent_link.find(l);
+      if (it == parent_link.end()) break;
+      l = it->second;
     }
+    if (state[l] == 1 && parent_link.count(l)) {
+      const std::string j = ix.parent_joint[l];
+      Fail(file, ix.joint_line[j], Element("joint", j), "closes a kinematic loop through link '" + l + "'");
+    }
+    for (const std::string& w : walk) state[w] = 2;
   }
   // One tree: one link without a parent joint (urdfdom refuses more, without saying which).
   std::string root;
@@ -228,6 +238,9 @@ ChainModel ParseUrdfChain(const std::string& xml, const std::string& name, const
       default:
         Fail(name, line, el, "unknown joint type");
     }
+    if (j->mimic)
+      Fail(name, line, el, "a mimic joint in the chain (its q is tied to joint '" + j->mimic->joint_name +
+                               "'; the chain's joints are independent coordinates)");
     ChainJoint cj;
     cj.name = j->name;
     cj.link = j->child_link_name;

@@ -220,6 +220,28 @@ TEST(UrdfChainErrors, NoChainBetweenTheLinks) {
   EXPECT_THAT(e, HasSubstr("no chain from base link 'b'"));
 }
 
+TEST(UrdfChainErrors, MimicJointInTheChain) {
+  const std::string xml = Robot(Joint("j1", "continuous", "base", "a") + Link("a") +
+                                Joint("j2", "continuous", "a", "b", "\n    <mimic joint=\"j1\" multiplier=\"1\"/>") + Link("b"));
+  const std::string e = Error(xml);
+  ExpectOneLine(e);
+  EXPECT_THAT(e, HasSubstr("bad.urdf:" + std::to_string(LineOf(xml, "<joint name=\"j2\"")) + ": <joint name='j2'>: a mimic joint"));
+}
+
+TEST(UrdfChain, ALongChainIsRead) {
+  // 300 links in a row: the loop check walks each link once.
+  std::string body;
+  std::string parent = "base";
+  for (int i = 0; i < 300; ++i) {
+    const std::string link = "l" + std::to_string(i);
+    body += Joint("j" + std::to_string(i), "continuous", parent, link) + Link(link);
+    parent = link;
+  }
+  const ChainModel m = ParseUrdfChain(Robot(body), "long.urdf", "base", "l299");
+  EXPECT_EQ(m.dof(), 300);
+  EXPECT_EQ(ParseUrdfChain(Robot(body), "long.urdf", "l100", "l199").dof(), 99);
+}
+
 TEST(UrdfChainErrors, TwoRootLinks) {
   const std::string xml = Robot(Joint("j1", "continuous", "base", "b") + Link("b") + "\n  <link name=\"loose\"/>");
   const std::string e = Error(xml);
