@@ -233,8 +233,8 @@ TEST(UrdfChain, ALongChainIsRead) {
   std::string body;
   std::string parent = "base";
   for (int i = 0; i < 300; ++i) {
-    const std::string link = "l" + std::to_string(i);
-    body += Joint("j" + std::to_string(i), "continuous", parent, link) + Link(link);
+    const std::string index = std::to_string(i), link = std::string("l").append(index);
+    body += Joint(std::string("j").append(index), "continuous", parent, link) + Link(link);
     parent = link;
   }
   const ChainModel m = ParseUrdfChain(Robot(body), "long.urdf", "base", "l299");
