@@ -21,7 +21,8 @@
 /// loop, an unknown base or tip link, no chain from base to tip, a floating or planar joint
 /// in the chain, a zero joint axis, and a moving body whose merged inertia is not that of a
 /// rigid body (negative mass, an inertia tensor not positive semidefinite, or neither mass
-/// nor inertia: then M(q) is singular). A point mass
+/// nor inertia: a link left without <inertial>, which would add a zero row and column to M
+/// wherever nothing further out moves with its joint), a mimic joint in the chain. A point mass
 /// (positive mass, zero inertia tensor) is a rigid body and is accepted: the paper's arm is
 /// one.
 
