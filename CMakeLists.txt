@@ -64,6 +64,8 @@ if(OROCOS_KDL_FOUND AND KDL_PARSER_INCLUDE_DIR AND KDL_PARSER_LIBRARY)
   add_library(fzlmi_kdl_oracle INTERFACE)
   target_include_directories(fzlmi_kdl_oracle INTERFACE ${KDL_PARSER_INCLUDE_DIR})
   target_link_libraries(fzlmi_kdl_oracle INTERFACE ${KDL_PARSER_LIBRARY} PkgConfig::OROCOS_KDL)
+elseif(FZLMI_BUILD_TESTS)
+  message(FATAL_ERROR "the tests need KDL and kdl_parser (liborocos-kdl-dev, libkdl-parser-dev: scripts/install-deps)")
 endif()
 
 # ---- warnings and sanitizers for the project's own code ----
