@@ -16,11 +16,12 @@ option(FZLMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(FZLMI_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(FZLMI_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
-# ccache, when present, makes rebuilds in several build folders cheap.
+# ccache, when present, makes rebuilds in several build folders cheap (the sloppiness lets it
+# cache the compilations that use a precompiled header: ccache's manual, "Precompiled headers").
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
-      ${CCACHE_PROGRAM})
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
 endif()
 
 include(GNUInstallDirs)

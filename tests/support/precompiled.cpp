@@ -1,0 +1,1 @@
+// The holder of the tests' precompiled header (tests/CMakeLists.txt); it defines nothing.
