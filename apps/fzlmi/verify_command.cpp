@@ -16,9 +16,7 @@
 
 #include "command.hpp"
 #include "fzlmi/certify/campaign.hpp"
-#include "fzlmi/certify/envelope_verifier.hpp"
-#include "fzlmi/certify/envelope_verify_config.hpp"
-#include "fzlmi/certify/envelope_verify_report.hpp"
+#include "fzlmi/certify/envelope_verify_run.hpp"
 #include "fzlmi/certify/verifier.hpp"
 #include "fzlmi/certify/verify_config.hpp"
 #include "fzlmi/certify/verify_report.hpp"
@@ -28,10 +26,8 @@
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/certify_setup.hpp"
 #include "fzlmi/design/envelope_certificate_json.hpp"
-#include "fzlmi/design/envelope_check.hpp"
 #include "fzlmi/design/envelope_setup.hpp"
 #include "fzlmi/io/config.hpp"
-#include "fzlmi/io/digest.hpp"
 #include "fzlmi/io/plot.hpp"
 #include "fzlmi/io/scenario_config.hpp"
 #include "fzlmi/sim/scenario.hpp"
@@ -103,17 +99,9 @@ bool LooksLikeJson(const std::string& text) {
   return false;
 }
 
-std::string Joined(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& r : items) s += (s.empty() ? "" : "; ") + r;
-  return s;
-}
-
-// An envelope certificate (or an envelope config, certified here) checked on the real loop.
-/// The campaign flags over the config's verify section (both kinds of settings have these
-/// fields; the values are range-checked by the flags' validators).
-template <typename Settings>
-void ApplyCampaignFlags(const VerifyFlags& f, Settings* settings) {
+/// The campaign flags over the config's verify section of a scaled-set certificate (the
+/// values are range-checked by the flags' validators).
+void ApplyCampaignFlags(const VerifyFlags& f, certify::VerifySettings* settings) {
   if (f.runs) settings->runs = static_cast<int>(*f.runs);
   if (f.seed) settings->seed = static_cast<std::uint64_t>(*f.seed);
   if (f.jobs) settings->jobs = *f.jobs;
@@ -121,6 +109,8 @@ void ApplyCampaignFlags(const VerifyFlags& f, Settings* settings) {
   if (f.dt) settings->dt = *f.dt;
 }
 
+// An envelope certificate (or an envelope config, certified here) checked on the real loop:
+// certify::RunEnvelopeVerify does it; here, the flags, the output folder and the exit status.
 int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certificate_given,
                       const std::string& config_file) {
   if (f.diagnostic)
@@ -128,83 +118,44 @@ int RunEnvelopeVerify(const VerifyFlags& f, const std::string& text, bool certif
                      "is checked on the real loop");
   if (f.bounds)
     throw InputError("--bounds: applies to scaled-set certificates only; an envelope certificate's bounds are its own");
-  // The config first (strictly), so that a bad key is named whatever else is wrong.
-  design::EnvelopeCertificate claimed;
-  design::EnvelopeOverrides ov;
-  if (certificate_given) {
-    claimed = design::EnvelopeCertificateFromJson(text, f.input);
-    ov.condition = design::ConditionName(claimed.loop);  // the certificate says which loop it is about
-  }
-  const io::Config config = io::Config::Load(config_file);
-  const io::ConfigNode root = config.Root();
-  const design::EnvelopeSetup setup = design::ReadEnvelopeSetup(root, ov);
-  certify::EnvelopeVerifySettings settings = certify::ReadEnvelopeVerifySettings(root);
-  for (const char* s : {"simulation", "design", "uncertainty_set"}) root.Skip(s);
-  config.RejectUnknownKeys();
-  const sim::Scenario scenario = io::ReadScenario(io::Config::Load(config_file));
-  ApplyCampaignFlags(f, &settings);
-  if (!f.no_plots && !io::GnuplotAvailable())
-    throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
-  StagedOutput out(f.out);  // checks the folder before anything long runs
-
-  const std::string sha = io::Sha256Hex(config.CanonicalText(design::CertifiedSections()));
-  design::EnvelopeCertificate recomputed;
-  certify::EnvelopeReportInputs in;
-  in.input_file = f.input;
-  in.config_file = config_file;
-  in.plots = !f.no_plots;
-  if (certificate_given) {
-    const design::EnvelopeCheckResult check = design::CheckEnvelopeCertificate(claimed, setup, sha);
-    if (!check.matches_config)
-      throw InputError(f.input + ": a certificate for another config than " + config_file + " (" + Joined(check.problems) + ")");
-    if (check.verdict != design::Verdict::kCertified) {
-      std::cerr << "fzlmi verify: " << f.input << ": not certified: nothing to verify (recomputed from " << config_file
-                << ": " << Joined(check.recomputed.reasons) << ")\n";
-      return kExitNegative;
-    }
-    if (!check.consistent) {
-      std::cerr << "fzlmi verify: " << f.input << ": FAILED: the certificate's claims do not hold when recomputed from "
-                << config_file << " (" << Joined(check.problems) << "); `fzlmi check` lists them\n";
-      return kExitNegative;
-    }
-    recomputed = check.recomputed;
-  } else {
-    // Certified here as `fzlmi certify` would, without the margins (not claims the runs check).
-    design::EnvelopeCertifyOptions o = setup.options;
-    o.margin_quantities.clear();
-    recomputed = design::CertifyEnvelope(setup.envelope, setup.controller, o);
-    recomputed.config_sha256 = sha;
-    in.certified_here = true;
-    if (recomputed.verdict != design::Verdict::kCertified) {
-      std::cerr << "fzlmi verify: " << config_file << ": not certified: nothing to verify ("
-                << Joined(recomputed.reasons) << ")\n";
-      return kExitNegative;
-    }
-    design::AddApproximationFits(setup, &recomputed);  // checked along the runs (premise_fit_f, premise_fit_g)
-  }
-
-  const certify::EnvelopeVerifier verifier(scenario, recomputed, settings);
-  certify::RunnerOptions ro;
-  ro.jobs = settings.jobs;
+  certify::EnvelopeVerifyRequest request;
+  request.input_file = f.input;
+  request.certificate_given = certificate_given;
+  if (certificate_given) request.input_text = text;
+  request.config_file = config_file;
+  if (f.runs) request.overrides.runs = static_cast<int>(*f.runs);
+  if (f.seed) request.overrides.seed = static_cast<std::uint64_t>(*f.seed);
+  request.overrides.jobs = f.jobs;
+  request.overrides.t_end = f.t_end;
+  request.overrides.dt = f.dt;
+  request.plots = !f.no_plots;
+  std::optional<StagedOutput> out;
+  request.inputs_read = [&] {
+    if (!f.no_plots && !io::GnuplotAvailable())
+      throw InputError("gnuplot with the pngcairo terminal is not available: install it or pass --no-plots");
+    out.emplace(f.out);  // checks the folder before anything long runs
+  };
   std::optional<certify::ProgressBar> bar;
   if (!f.quiet && StderrIsTerminal()) {
     bar.emplace(std::cerr, "verify");
-    ro.progress = [&](const certify::CampaignProgress& p) { bar->Update(p); };
+    request.progress = [&](const certify::CampaignProgress& p) { bar->Update(p); };
   }
-  const certify::EnvelopeCampaignResult result = verifier.Run(ro);
+  const certify::EnvelopeVerification v = certify::RunEnvelopeVerify(request);
   if (bar) bar->Finish();
-  certify::WriteEnvelopeVerifyOutputs(verifier, result, in, &out);
-  out.Commit();
-  if (result.violated()) {
-    // Loud whatever --quiet says: a certified claim about the real loop failed.
-    std::cerr << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n";
+  if (!v.ran()) {
+    std::cerr << "fzlmi verify: " << v.message() << "\n";
+    return kExitNegative;
   }
+  v.WriteOutputs(&*out);
+  out->Commit();
+  const bool violated = v.outcome() == certify::EnvelopeVerifyOutcome::kViolated;
+  // Loud whatever --quiet says: a certified claim about the real loop failed.
+  if (violated) std::cerr << "fzlmi verify: " << v.BriefReport() << "\n";
   if (!f.quiet) {
-    std::cout << "fzlmi verify: " << certify::EnvelopeVerifySummary(verifier, result) << "\n"
-              << certify::EnvelopeVerifyWorstLines(result);
+    std::cout << "fzlmi verify: " << v.BriefReport() << "\n" << v.WorstLines();
     std::cout << "  outputs: " << f.out << "/verify.json, report.md\n";
   }
-  return result.violated() ? kExitNegative : kExitOk;
+  return violated ? kExitNegative : kExitOk;
 }
 
 int RunVerify(const VerifyFlags& f) {
