@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "fzlmi/core/word_list.hpp"
+
 namespace fzlmi::app {
 
 /// Exit statuses shared by every subcommand.
@@ -47,7 +49,6 @@ inline std::string Shown(double v) {
   std::snprintf(b, sizeof b, "%g", v);
   return b;
 }
-inline std::string Quoted(const std::string& s) { return "'" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "'"; }
 }  // namespace internal
 
 /// A flag's number: finite, in [lo, hi] (lo excluded when `lo_open`). CLI11's own Range and
@@ -64,7 +65,7 @@ inline CLI::Validator Number(double lo, double hi = std::numeric_limits<double>:
         errno = 0;
         const double v = text.empty() ? 0.0 : std::strtod(b, &end);
         const bool parsed = !text.empty() && end && *end == '\0' && errno != ERANGE && std::isfinite(v);
-        if (!parsed || v < lo || (lo_open && v == lo) || v > hi) return "expected " + want + ", got " + internal::Quoted(text);
+        if (!parsed || v < lo || (lo_open && v == lo) || v > hi) return "expected " + want + ", got " + fzlmi::internal::QuotedText(text);
         return std::string();
       },
       want);
@@ -78,7 +79,7 @@ inline CLI::Validator Integer(long long lo, long long hi) {
         long long v = 0;
         const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
         if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
-          return "expected " + want + ", got " + internal::Quoted(text);
+          return "expected " + want + ", got " + fzlmi::internal::QuotedText(text);
         return std::string();
       },
       want);
@@ -89,9 +90,8 @@ inline CLI::Validator Integer(long long lo, long long hi) {
 /// refuses any other text with "expected a, b or c, got 'text'" (CLI11 prefixes the flag).
 template <class Enum>
 CLI::Validator Choice(std::vector<std::pair<std::string, Enum>> words) {
-  std::string want;
-  for (std::size_t k = 0; k < words.size(); ++k)
-    want += (k == 0 ? "" : k + 1 == words.size() ? " or " : ", ") + words[k].first;
+  std::vector<std::string> names;
+  for (const auto& w : words) names.push_back(w.first);
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         for (const auto& [word, value] : words)
@@ -99,23 +99,20 @@ CLI::Validator Choice(std::vector<std::pair<std::string, Enum>> words) {
             text = std::to_string(static_cast<long long>(value));
             return std::string();
           }
-        return "expected " + want + ", got " + internal::Quoted(text);
+        return fzlmi::internal::ExpectedWords(names, text);
       },
-      want);
+      fzlmi::internal::WordList(names));
 }
 
 /// A flag that must be one of `words` (kept as text, for the library to read).
 inline CLI::Validator OneOf(std::vector<std::string> words) {
-  std::string want;
-  for (std::size_t k = 0; k < words.size(); ++k)
-    want += (k == 0 ? "" : k + 1 == words.size() ? " or " : ", ") + words[k];
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         for (const auto& w : words)
           if (text == w) return std::string();
-        return "expected " + want + ", got " + internal::Quoted(text);
+        return fzlmi::internal::ExpectedWords(words, text);
       },
-      want);
+      fzlmi::internal::WordList(words));
 }
 
 /// True when standard error is a terminal (progress bars are shown only then).

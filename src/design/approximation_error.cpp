@@ -1,6 +1,7 @@
 #include "fzlmi/design/approximation_error.hpp"
 
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -18,7 +19,7 @@ ApproximationSource ParseApproximationSource(const std::string& text, const std:
   for (ApproximationSource s : {ApproximationSource::kGiven, ApproximationSource::kFitted, ApproximationSource::kSpecGrid,
                                 ApproximationSource::kNotRecorded})
     if (text == ToString(s)) return s;
-  throw InputError(what + ": expected given, fitted, spec_grid or not_recorded, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"given", "fitted", "spec_grid", "not_recorded"}, text));
 }
 
 }  // namespace fzlmi::design

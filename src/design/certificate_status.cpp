@@ -1,6 +1,7 @@
 #include "fzlmi/design/certificate_status.hpp"
 
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -17,7 +18,7 @@ CertificateStatus ParseCertificateStatus(const std::string& text, const std::str
   for (CertificateStatus s :
        {CertificateStatus::kConditionHolds, CertificateStatus::kScaledDiagnostic, CertificateStatus::kNotCertified})
     if (text == ToString(s)) return s;
-  throw InputError(what + ": expected condition_holds, scaled_diagnostic or not_certified, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"condition_holds", "scaled_diagnostic", "not_certified"}, text));
 }
 
 bool ConditionHoldsOnItsSet(CertificateStatus s) {

@@ -11,6 +11,7 @@
 #include "fzlmi/linalg/lyapunov.hpp"
 #include "fzlmi/design/spec_family.hpp"
 #include "fzlmi/lmi/verification.hpp"
+#include "fzlmi/core/word_list.hpp"
 #include "core/json_eigen.hpp"
 #include "core/number_text.hpp"
 
@@ -21,7 +22,7 @@ const char* ToString(Route r) { return r == Route::kSynthesis ? "synthesis" : "l
 Route ParseRoute(const std::string& text, const std::string& what) {
   if (text == "synthesis") return Route::kSynthesis;
   if (text == "lyapunov") return Route::kLyapunov;
-  throw InputError(what + ": expected synthesis or lyapunov, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"synthesis", "lyapunov"}, text));
 }
 
 bool CertifyOptions::IsValid(std::string* why) const {

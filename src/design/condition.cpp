@@ -1,6 +1,7 @@
 #include "fzlmi/design/condition.hpp"
 
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -17,7 +18,7 @@ Condition ParseCondition(const std::string& text, const std::string& what) {
   if (text == "sf") return Condition::kSf;
   if (text == "ob57") return Condition::kOb57;
   if (text == "obd") return Condition::kObd;
-  throw InputError(what + ": expected sf, ob57 or obd, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"sf", "ob57", "obd"}, text));
 }
 
 bool UsesObserver(Condition c) { return c != Condition::kSf; }

@@ -17,6 +17,7 @@
 #include "fzlmi/linalg/verified_pd.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/lmi/sdpa_io.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -37,7 +38,7 @@ Verdict ParseVerdict(const std::string& text, const std::string& what) {
   if (text == "certified") return Verdict::kCertified;
   if (text == "not_certified") return Verdict::kNotCertified;
   if (text == "scaled_diagnostic") return Verdict::kScaledDiagnostic;
-  throw InputError(what + ": expected certified, not_certified or scaled_diagnostic, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"certified", "not_certified", "scaled_diagnostic"}, text));
 }
 
 const char* ToString(EnvelopeLoop l) { return l == EnvelopeLoop::kObserver ? "observer" : "state_feedback"; }

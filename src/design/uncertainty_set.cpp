@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -20,7 +21,7 @@ const char* ToString(UncertaintyMode m) {
 UncertaintyMode ParseUncertaintyMode(const std::string& text, const std::string& what) {
   if (text == "grid") return UncertaintyMode::kGrid;
   if (text == "vertex") return UncertaintyMode::kVertex;
-  throw InputError(what + ": expected grid or vertex, got '" + text + "'");
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"grid", "vertex"}, text));
 }
 
 Eigen::MatrixXd ScaledLambda(const UncertaintyPoint& p, double s) { return s * p.H * p.d.asDiagonal(); }
