@@ -36,9 +36,9 @@ void WriteSearchPlot(const GainSearchResult& r, DesignObjective obj, const std::
   p.legend = "bottom right";
   // Penalised evaluations (kPenaltyScore) would flatten the axis: only real values are drawn.
   const double drawn = -1e3;
-  for (const char* phase : {"start", "global", "local", "refine"}) {
+  for (const SearchPhase phase : {SearchPhase::kStart, SearchPhase::kGlobal, SearchPhase::kLocal, SearchPhase::kRefine}) {
     io::PlotSeries s;
-    s.label = phase;
+    s.label = ToString(phase);
     s.style = "points";
     for (size_t i = 0; i < r.history.size(); ++i)
       if (r.history[i].phase == phase && r.history[i].score > drawn) {
@@ -105,7 +105,7 @@ std::string DesignReport(const DesignRun& run, const ReportContext& ctx, const s
       << N(std::max(cert.scale_margin * 0.99, 0.0), 3) << "` is within reach); the reasons are listed below.\n\n";
   r << "## Search\n\n| phase | algorithm | evaluations | best | time (s) | termination |\n|---|---|---|---|---|---|\n";
   for (const auto& ph : run.search.phases)
-    r << "| " << ph.name << " | " << ph.algorithm << " | " << ph.evaluations << " | "
+    r << "| " << ToString(ph.name) << " | " << ph.algorithm << " | " << ph.evaluations << " | "
       << EvaluationValueText(ph.best, o.search.objective) << " | " << N(ph.seconds, 3) << " | " << ph.termination
       << " |\n";
   r << "| certify | design::Certify on the chosen gains (rounded to 6 digits) | 1 | s* = " << N(cert.scale_margin)

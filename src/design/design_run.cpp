@@ -24,7 +24,7 @@ using fzlmi::internal::Number;
 std::string N(double v) { return ReportNumber(v); }
 
 json EvaluationJson(const GainEvaluation& e) {
-  return {{"phase", e.phase},
+  return {{"phase", ToString(e.phase)},
           {"status", ToString(e.status)},
           {"score", Number(e.score)},
           {"scale_margin", Number(e.scale_margin)},
@@ -128,7 +128,7 @@ std::string DesignRunToJson(const DesignRun& run) {
   d["inner_tolerance"] = o.search.scale_margin.tolerance;
   json phases = json::array();
   for (const auto& ph : run.search.phases)
-    phases.push_back({{"name", ph.name},
+    phases.push_back({{"name", ToString(ph.name)},
                       {"algorithm", ph.algorithm},
                       {"evaluations", ph.evaluations},
                       {"termination", ph.termination},
@@ -142,7 +142,7 @@ std::string DesignRunToJson(const DesignRun& run) {
   d["phases"] = phases;
   d["evaluations"] = run.Evaluations();
   json hist = json::array();
-  for (const auto& e : run.search.history) hist.push_back({Number(e.score), e.phase, ToString(e.status)});
+  for (const auto& e : run.search.history) hist.push_back({Number(e.score), ToString(e.phase), ToString(e.status)});
   d["history"] = hist;
   d["history_columns"] = {"score", "phase", "status"};
   j["design"] = d;

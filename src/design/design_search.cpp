@@ -41,7 +41,7 @@ GainSearchResult DesignGains(const Gains& start, const LambdaSet& set, const Bou
   const GainEvaluator ev(set, bounds, solver, o.search);
   GainSearchResult res = SearchGains(start, ev);
   PhaseSummary ph;
-  ph.name = "refine";
+  ph.name = SearchPhase::kRefine;
   ph.algorithm = "Ipopt on the log-det barrier of the BMI (gains and P, P0 together)";
   const auto t0 = std::chrono::steady_clock::now();
   ph.best = res.best;
@@ -87,7 +87,7 @@ GainSearchResult DesignGains(const Gains& start, const LambdaSet& set, const Bou
         break;
       }
       // Never trust Ipopt's t: the refined gains are evaluated by the LMI core.
-      GainEvaluation e = ev.Evaluate(r.gains, "refine");
+      GainEvaluation e = ev.Evaluate(r.gains, SearchPhase::kRefine);
       ++ph.evaluations;
       res.history.push_back(e);
       const bool better = e.score > res.best.score;

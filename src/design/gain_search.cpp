@@ -7,7 +7,9 @@
 #include <limits>
 #include <nlopt.hpp>
 
+#include "design/nlopt_termination_map.hpp"
 #include "fzlmi/core/error.hpp"
+#include "fzlmi/core/word_list.hpp"
 #include "fzlmi/design/spec_family.hpp"
 
 namespace fzlmi::design {
@@ -19,6 +21,22 @@ const char* ToString(EvaluationStatus s) {
     case EvaluationStatus::kSolverFailed: return "solver_failed";
   }
   return "?";
+}
+
+const char* ToString(SearchPhase p) {
+  switch (p) {
+    case SearchPhase::kStart: return "start";
+    case SearchPhase::kGlobal: return "global";
+    case SearchPhase::kLocal: return "local";
+    case SearchPhase::kRefine: return "refine";
+  }
+  return "?";
+}
+
+SearchPhase ParseSearchPhase(const std::string& text, const std::string& what) {
+  for (const SearchPhase p : {SearchPhase::kStart, SearchPhase::kGlobal, SearchPhase::kLocal, SearchPhase::kRefine})
+    if (text == ToString(p)) return p;
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"start", "global", "local", "refine"}, text));
 }
 
 const char* ToString(DesignObjective o) {
@@ -113,7 +131,7 @@ GainEvaluator::GainEvaluator(const LambdaSet& set, const BoundInputs& bounds, co
   if (!solver_) throw InputError("design: no margin solver");
 }
 
-GainEvaluation GainEvaluator::Evaluate(const Gains& gains, const std::string& phase) const {
+GainEvaluation GainEvaluator::Evaluate(const Gains& gains, SearchPhase phase) const {
   const auto t0 = std::chrono::steady_clock::now();
   GainEvaluation e;
   e.gains = gains;
@@ -240,21 +258,7 @@ double NloptObjective(const std::vector<double>& x, std::vector<double>& grad, v
   return e.score;
 }
 
-std::string NloptResultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stop value reached";
-    case nlopt::FTOL_REACHED: return "f tolerance reached";
-    case nlopt::XTOL_REACHED: return "x tolerance reached";
-    case nlopt::MAXEVAL_REACHED: return "evaluation budget reached";
-    case nlopt::MAXTIME_REACHED: return "time limit reached";
-    case nlopt::FORCED_STOP: return "evaluation budget reached";
-    case nlopt::ROUNDOFF_LIMITED: return "round-off limited";
-    default: return "failed (" + std::to_string(static_cast<int>(r)) + ")";
-  }
-}
-
-void RunPhase(const std::string& name, const std::string& algorithm, int limit, const std::vector<double>& x0,
+void RunPhase(SearchPhase name, const std::string& algorithm, int limit, const std::vector<double>& x0,
               const GainEvaluator& ev, const LogGainMap& map, GainSearchResult& res) {
   PhaseSummary ph;
   ph.name = name;
@@ -274,7 +278,7 @@ void RunPhase(const std::string& name, const std::string& algorithm, int limit, 
   opt.set_lower_bounds(map.lower);
   opt.set_upper_bounds(map.upper);
   opt.set_maxeval(limit);
-  if (name == "local") {
+  if (name == SearchPhase::kLocal) {
     opt.set_xtol_rel(ev.options().x_tolerance);
     // Initial step: a tenth of each log range (at least a factor 1.05).
     std::vector<double> dx(map.size());
@@ -286,12 +290,18 @@ void RunPhase(const std::string& name, const std::string& algorithm, int limit, 
   std::vector<double> x = x0;
   double f = 0.0;
   try {
-    ph.termination = NloptResultName(opt.optimize(x, f));
+    const nlopt::result r = opt.optimize(x, f);
+    ph.nlopt = internal::ToNloptTermination(r);
+    ph.termination = ToString(*ph.nlopt);
+    if (*ph.nlopt == NloptTermination::kFailed) ph.termination += " (" + std::to_string(static_cast<int>(r)) + ")";
   } catch (const nlopt::forced_stop&) {
-    ph.termination = "evaluation budget reached";
+    ph.nlopt = NloptTermination::kBudgetReached;
+    ph.termination = ToString(*ph.nlopt);
   } catch (const nlopt::roundoff_limited&) {
-    ph.termination = "round-off limited";
+    ph.nlopt = NloptTermination::kRoundoffLimited;
+    ph.termination = ToString(*ph.nlopt);
   } catch (const std::exception& e) {
+    ph.nlopt = NloptTermination::kFailed;
     ph.termination = std::string("stopped: ") + e.what();
   }
   ph.seconds = Seconds(t0);
@@ -310,9 +320,9 @@ GainSearchResult SearchGains(const Gains& start, const GainEvaluator& ev) {
   {
     const auto t0 = std::chrono::steady_clock::now();
     PhaseSummary ph;
-    ph.name = "start";
+    ph.name = SearchPhase::kStart;
     ph.algorithm = "the config's gains";
-    ph.best = ev.Evaluate(start, "start");
+    ph.best = ev.Evaluate(start, SearchPhase::kStart);
     ph.evaluations = 1;
     ph.seconds = Seconds(t0);
     ph.termination = ToString(ph.best.status);
@@ -323,9 +333,9 @@ GainSearchResult SearchGains(const Gains& start, const GainEvaluator& ev) {
   const int global = static_cast<int>(std::lround(o.global_fraction * o.budget));
   const int local = o.budget - global;
   // The global phase from the start clamped into the box (CRS2 uses it as one point).
-  RunPhase("global", o.global_algorithm, global, map.FromGains(start), ev, map, res);
+  RunPhase(SearchPhase::kGlobal, o.global_algorithm, global, map.FromGains(start), ev, map, res);
   // The local phase from the best point so far, clamped into the box.
-  RunPhase("local", o.local_algorithm, local, map.FromGains(res.best.gains), ev, map, res);
+  RunPhase(SearchPhase::kLocal, o.local_algorithm, local, map.FromGains(res.best.gains), ev, map, res);
   return res;
 }
 

@@ -112,16 +112,16 @@ TEST(BmiRefinement, NeverReportsAWorseCertifiedValue) {
   start.pd << 4.0, 2.0, 4.0, 2.0;
   const MarginSolver solver = BarrierMarginSolver(lmi::BarrierSolverOptions());
   const GainSearchResult r = DesignGains(start, set, BoundInputs(), solver, o);
-  ASSERT_EQ(r.phases.back().name, "refine");
+  ASSERT_EQ(r.phases.back().name, SearchPhase::kRefine);
   const PhaseSummary& refine = r.phases.back();
   // The best reported is never below the best before the refinement, and it is the LMI
   // core's value for the gains reported.
   double before = -1e300;
   for (const auto& e : r.history)
-    if (e.phase != "refine") before = std::max(before, e.score);
+    if (e.phase != SearchPhase::kRefine) before = std::max(before, e.score);
   EXPECT_GE(r.best.score, before);
   const GainEvaluator ev(set, BoundInputs(), solver, o.search);
-  EXPECT_NEAR(ev.Evaluate(r.best.gains, "check").score, r.best.score, 1e-9);
+  EXPECT_NEAR(ev.Evaluate(r.best.gains, SearchPhase::kLocal).score, r.best.score, 1e-9);
   EXPECT_FALSE(refine.termination.empty());
 }
 

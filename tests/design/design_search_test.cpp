@@ -40,15 +40,15 @@ TEST(GainSearch, NloptPhasesImproveTheScaleMarginOverAPoorStart) {
   const GainEvaluator ev(set, BoundInputs(), solver, Options(Condition::kSf, 16));
   const GainSearchResult r = SearchGains(PoorStart(), ev);
   ASSERT_EQ(r.phases.size(), 3u);
-  EXPECT_EQ(r.phases[0].name, "start");
-  EXPECT_EQ(r.phases[1].name, "global");
-  EXPECT_EQ(r.phases[2].name, "local");
+  EXPECT_EQ(r.phases[0].name, SearchPhase::kStart);
+  EXPECT_EQ(r.phases[1].name, SearchPhase::kGlobal);
+  EXPECT_EQ(r.phases[2].name, SearchPhase::kLocal);
   EXPECT_EQ(r.phases[1].evaluations + r.phases[2].evaluations, 16);
   EXPECT_EQ(r.history.size(), 17u);
   const double start = r.phases[0].best.scale_margin;
   EXPECT_GT(r.best.scale_margin, start + 0.05) << "start s* " << start;
   // The best is the LMI core's value for its gains (re-evaluated), and in the box.
-  EXPECT_NEAR(ev.Evaluate(r.best.gains, "check").scale_margin, r.best.scale_margin, 1e-12);
+  EXPECT_NEAR(ev.Evaluate(r.best.gains, SearchPhase::kLocal).scale_margin, r.best.scale_margin, 1e-12);
   EXPECT_TRUE(Box(2).Contains(r.best.gains, false));
 }
 
@@ -58,14 +58,14 @@ TEST(GainSearch, NonHurwitzAndBadGainsArePenaltiesNotErrors) {
   const GainEvaluator ev(set, BoundInputs(), solver, Options(Condition::kObd, 4));
   Gains g = Gains::Paper(2);
   g.observer.row(0) << 1.0, 2.0;  // l1 < kd: A0 = A + B K - L C is not Hurwitz
-  const GainEvaluation e = ev.Evaluate(g, "test");
+  const GainEvaluation e = ev.Evaluate(g, SearchPhase::kLocal);
   EXPECT_EQ(e.status, EvaluationStatus::kNotHurwitz);
   EXPECT_LE(e.score, kPenaltyScore);
   EXPECT_GT(e.abscissa, 0.0);
   // A solver that fails is a penalty as well.
   const MarginSolver failing = [](const lmi::SdpProblem&) { return MarginSolution(); };
   const GainEvaluator bad(set, BoundInputs(), failing, Options(Condition::kObd, 4));
-  const GainEvaluation f = bad.Evaluate(Gains::Paper(2), "test");
+  const GainEvaluation f = bad.Evaluate(Gains::Paper(2), SearchPhase::kLocal);
   EXPECT_EQ(f.status, EvaluationStatus::kSolverFailed);
   EXPECT_LE(f.score, kPenaltyScore);
 }

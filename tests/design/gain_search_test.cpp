@@ -81,6 +81,17 @@ TEST(GainSearchWords, StatusAndObjectiveRoundTrip) {
   EXPECT_NE(e.find("scale_margin, margin or bound"), std::string::npos) << e;
 }
 
+TEST(GainSearchWords, PhasesRoundTripAndABadWordIsNamed) {
+  EXPECT_STREQ(ToString(SearchPhase::kStart), "start");
+  EXPECT_STREQ(ToString(SearchPhase::kGlobal), "global");
+  EXPECT_STREQ(ToString(SearchPhase::kLocal), "local");
+  EXPECT_STREQ(ToString(SearchPhase::kRefine), "refine");
+  for (const SearchPhase p : {SearchPhase::kStart, SearchPhase::kGlobal, SearchPhase::kLocal, SearchPhase::kRefine})
+    EXPECT_EQ(ParseSearchPhase(ToString(p), "phase"), p) << ToString(p);
+  EXPECT_EQ(InputErrorOf([] { ParseSearchPhase("Local", "design.json: key 'phase'"); }),
+            "design.json: key 'phase': expected start, global, local or refine, got 'Local'");
+}
+
 TEST(GainBox, IsValidNamesTheGainAndJoint) {
   std::string why;
   EXPECT_TRUE(Box(2).IsValid(2, &why));
@@ -186,9 +197,9 @@ TEST(SpectralAbscissa, LargestRealPartByHand) {
 
 TEST(GainEvaluator, MarginObjectiveScoresTheSolversMargin) {
   const GainEvaluator ev(Set(), BoundInputs(), Constant(0.3), Options(Condition::kSf, DesignObjective::kMargin, 4));
-  const GainEvaluation e = ev.Evaluate(Gains::Paper(2), "probe");
+  const GainEvaluation e = ev.Evaluate(Gains::Paper(2), SearchPhase::kLocal);
   EXPECT_EQ(e.status, EvaluationStatus::kOk);
-  EXPECT_EQ(e.phase, "probe");
+  EXPECT_EQ(e.phase, SearchPhase::kLocal);
   EXPECT_EQ(e.gains.pd, Gains::Paper(2).pd);
   EXPECT_EQ(e.margin, 0.3);
   EXPECT_EQ(e.score, 0.3);
@@ -198,7 +209,7 @@ TEST(GainEvaluator, MarginObjectiveScoresTheSolversMargin) {
   EXPECT_GE(e.seconds, 0.0);
   // A very negative margin is clamped so that it still ranks above the penalties.
   const GainEvaluator low(Set(), BoundInputs(), Constant(-5e6), Options(Condition::kSf, DesignObjective::kMargin, 4));
-  const GainEvaluation l = low.Evaluate(Gains::Paper(2), "probe");
+  const GainEvaluation l = low.Evaluate(Gains::Paper(2), SearchPhase::kLocal);
   EXPECT_EQ(l.score, -1e6);
   EXPECT_EQ(l.margin, -5e6);
   EXPECT_GT(l.score, kPenaltyScore);
@@ -206,7 +217,7 @@ TEST(GainEvaluator, MarginObjectiveScoresTheSolversMargin) {
 
 TEST(GainEvaluator, BoundObjectiveWithoutAStrictMarginScoresBelowAnyBound) {
   const GainEvaluator ev(Set(), BoundInputs(), Constant(-0.25), Options(Condition::kSf, DesignObjective::kBound, 4));
-  const GainEvaluation e = ev.Evaluate(Gains::Paper(2), "probe");
+  const GainEvaluation e = ev.Evaluate(Gains::Paper(2), SearchPhase::kLocal);
   EXPECT_EQ(e.status, EvaluationStatus::kOk);
   EXPECT_EQ(e.score, -1e3 - 0.25);
   EXPECT_TRUE(std::isinf(e.bound));
@@ -229,7 +240,7 @@ TEST(GainEvaluator, SolverFailuresAndNonFiniteMarginsArePenalties) {
   for (auto [solver, says] : {std::pair{nan_solver, "the SDP solver failed"},
                               std::pair{failed, "stand-in failure"}, std::pair{throwing, "boom"}}) {
     const GainEvaluator ev(Set(), BoundInputs(), solver, Options(Condition::kSf, DesignObjective::kMargin, 4));
-    const GainEvaluation e = ev.Evaluate(Gains::Paper(2), "probe");
+    const GainEvaluation e = ev.Evaluate(Gains::Paper(2), SearchPhase::kLocal);
     EXPECT_EQ(e.status, EvaluationStatus::kSolverFailed) << says;
     EXPECT_EQ(e.score, kPenaltyScore) << says;
     EXPECT_NE(e.message.find(says), std::string::npos) << e.message;
@@ -245,7 +256,7 @@ TEST(GainEvaluator, NotHurwitzIsAPenaltyGradedByTheAbscissa) {
     return Constant(0.5)(p);
   };
   const GainEvaluator obd(Set(), BoundInputs(), counting, Options(Condition::kObd, DesignObjective::kMargin, 4));
-  const GainEvaluation e = obd.Evaluate(g, "probe");
+  const GainEvaluation e = obd.Evaluate(g, SearchPhase::kLocal);
   EXPECT_EQ(e.status, EvaluationStatus::kNotHurwitz);
   EXPECT_EQ(calls, 0);  // no solve
   EXPECT_DOUBLE_EQ(e.abscissa, SpectralAbscissa(LoopMatrices::From(g), true));
@@ -254,7 +265,7 @@ TEST(GainEvaluator, NotHurwitzIsAPenaltyGradedByTheAbscissa) {
   EXPECT_NE(e.message.find("Ac or A0 is not Hurwitz"), std::string::npos) << e.message;
   // sf has no observer: the same gains are a stable loop there.
   const GainEvaluator sf(Set(), BoundInputs(), counting, Options(Condition::kSf, DesignObjective::kMargin, 4));
-  const GainEvaluation s = sf.Evaluate(g, "probe");
+  const GainEvaluation s = sf.Evaluate(g, SearchPhase::kLocal);
   EXPECT_EQ(s.status, EvaluationStatus::kOk);
   EXPECT_EQ(s.score, 0.5);
   EXPECT_EQ(calls, 1);
@@ -266,21 +277,28 @@ TEST(SearchGains, BudgetSplitPhasesHistoryAndBest) {
   const GainEvaluator ev(Set(), BoundInputs(), DataDependent, o);
   const GainSearchResult r = SearchGains(Gains::Paper(2), ev);
   ASSERT_EQ(r.phases.size(), 3u);
-  EXPECT_EQ(r.phases[0].name, "start");
+  EXPECT_EQ(r.phases[0].name, SearchPhase::kStart);
   EXPECT_EQ(r.phases[0].evaluations, 1);
   EXPECT_EQ(r.phases[0].termination, "ok");
   EXPECT_EQ(r.phases[1].algorithm, "GN_DIRECT_L");
   EXPECT_EQ(r.phases[2].algorithm, "LN_BOBYQA");
   EXPECT_LE(r.phases[1].evaluations, 2);
+  EXPECT_FALSE(r.phases[0].nlopt.has_value());  // the start is no NLopt phase
+  for (int k : {1, 2}) {
+    ASSERT_TRUE(r.phases[k].nlopt.has_value()) << k;
+    EXPECT_EQ(r.phases[k].termination, ToString(*r.phases[k].nlopt)) << k;
+  }
   EXPECT_LE(r.phases[2].evaluations, 5);
   EXPECT_GE(r.phases[1].evaluations, 1);
   ASSERT_EQ(int(r.history.size()), 1 + r.phases[1].evaluations + r.phases[2].evaluations);
-  EXPECT_EQ(r.history[0].phase, "start");
+  EXPECT_EQ(r.history[0].phase, SearchPhase::kStart);
   EXPECT_EQ(r.history[0].gains.pd, Gains::Paper(2).pd);
   double best = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < r.history.size(); ++k) {
     const GainEvaluation& e = r.history[k];
-    const std::string want = k == 0 ? "start" : int(k) <= r.phases[1].evaluations ? "global" : "local";
+    const SearchPhase want = k == 0                               ? SearchPhase::kStart
+                             : int(k) <= r.phases[1].evaluations ? SearchPhase::kGlobal
+                                                                 : SearchPhase::kLocal;
     EXPECT_EQ(e.phase, want) << k;
     if (k > 0) EXPECT_TRUE(o.box.Contains(e.gains, false)) << k;
     best = std::max(best, e.score);
@@ -290,10 +308,10 @@ TEST(SearchGains, BudgetSplitPhasesHistoryAndBest) {
     double pbest = -std::numeric_limits<double>::infinity();
     for (const auto& e : r.history)
       if (e.phase == r.phases[p].name) pbest = std::max(pbest, e.score);
-    EXPECT_EQ(r.phases[p].best.score, pbest) << r.phases[p].name;
+    EXPECT_EQ(r.phases[p].best.score, pbest) << ToString(r.phases[p].name);
   }
   // The best's score is the stand-in's answer for its gains.
-  EXPECT_EQ(ev.Evaluate(r.best.gains, "check").score, r.best.score);
+  EXPECT_EQ(ev.Evaluate(r.best.gains, SearchPhase::kLocal).score, r.best.score);
 }
 
 TEST(SearchGains, NoFreeGainOrNoBudgetRunsNoPhase) {

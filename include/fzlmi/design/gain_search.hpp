@@ -19,12 +19,14 @@
 /// evaluations in the same order.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fzlmi/design/condition.hpp"
 #include "fzlmi/design/loop_matrices.hpp"
 #include "fzlmi/design/margins.hpp"
+#include "fzlmi/design/nlopt_termination.hpp"
 #include "fzlmi/design/ultimate_bounds.hpp"
 #include "fzlmi/design/uncertainty_set.hpp"
 #include "fzlmi/core/export.hpp"
@@ -81,10 +83,17 @@ enum class EvaluationStatus {
 };
 const char* ToString(EvaluationStatus s);  ///< "ok" | "not_hurwitz" | "solver_failed"
 
+/// A phase of the gain search: the start evaluation, the NLopt phases (SearchGains) and the
+/// BMI refinement (DesignGains, design_search.hpp).
+enum class SearchPhase { kStart, kGlobal, kLocal, kRefine };
+const char* ToString(SearchPhase p);  ///< "start" | "global" | "local" | "refine" (design.json's words)
+/// The inverse of ToString; InputError naming `what` otherwise.
+SearchPhase ParseSearchPhase(const std::string& text, const std::string& what);
+
 /// One evaluation of the inner problem.
 struct GainEvaluation {
   Gains gains;
-  std::string phase;         ///< "start", "global", "local", "refine"
+  SearchPhase phase = SearchPhase::kStart;
   EvaluationStatus status = EvaluationStatus::kOk;
   std::string message;       ///< why not ok
   double score = 0.0;        ///< the value maximised (penalties are <= kPenaltyScore)
@@ -104,7 +113,7 @@ class GainEvaluator {
   GainEvaluator(const LambdaSet& set, const BoundInputs& bounds, const MarginSolver& solver,
                 const GainSearchOptions& options);
   /// Never throws for gains of the right size: a failure is a penalty score.
-  GainEvaluation Evaluate(const Gains& gains, const std::string& phase) const;
+  GainEvaluation Evaluate(const Gains& gains, SearchPhase phase) const;
   /// Score of a certified value (objective's own units) as the evaluator ranks it.
   const GainSearchOptions& options() const { return o_; }
 
@@ -132,12 +141,15 @@ struct LogGainMap {
 };
 
 struct PhaseSummary {
-  std::string name;        ///< "start", "global", "local", "refine"
+  SearchPhase name = SearchPhase::kStart;
   std::string algorithm;   ///< e.g. "GN_DIRECT_L"
   int evaluations = 0;
-  GainEvaluation best;     ///< best of the phase (score); the start for "start"
+  GainEvaluation best;     ///< best of the phase (score); the start for kStart
   double seconds = 0.0;
-  std::string termination; ///< NLopt's or Ipopt's result, in words
+  /// How an NLopt phase (kGlobal, kLocal) that ran ended; empty for the others and for one
+  /// that did not run (no budget, no free gain).
+  std::optional<NloptTermination> nlopt;
+  std::string termination; ///< how the phase ended, in words (NLopt's: ToString(*nlopt), with details)
 };
 
 struct GainSearchResult {
