@@ -52,7 +52,8 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
     if (!std::isfinite(*flags.scale) || *flags.scale < 0) throw InputError("--scale: must be finite and >= 0");
     o.scale = *flags.scale;
   }
-  s.solver_name = flags.solver.empty() ? cfg_solver : flags.solver;
+  s.solver = flags.solver.empty() ? ParseMarginSolverKind(cfg_solver, "certify.solver")
+                                  : ParseMarginSolverKind(flags.solver, "--solver");
   const long long max_it = cs.Integer("max_iterations", s.barrier.max_iterations);
   if (max_it < 1 || max_it > 10000) cs["max_iterations"].Fail("must be in [1, 10000]");
   s.barrier.max_iterations = static_cast<int>(max_it);
@@ -165,7 +166,7 @@ CertifySetup ReadCertifySetup(const io::ConfigNode& root, const CertifyOverrides
 Certificate CertifyAsConfigured(const CertifySetup& setup) {
   const CertifyOptions& o = setup.options;
   const MarginSolver solver =
-      o.route == Route::kSynthesis ? MakeMarginSolver(setup.solver_name, setup.barrier) : MarginSolver();
+      o.route == Route::kSynthesis ? MakeMarginSolver(setup.solver, setup.barrier) : MarginSolver();
   Certificate c = Certify(setup.set, setup.gains, setup.bounds, o, solver, setup.rechecks, setup.violations);
   c.approximation_error = setup.approximation;
   return c;

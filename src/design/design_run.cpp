@@ -87,7 +87,7 @@ DesignRun RunDesign(const CertifySetup& setup, DesignOptions options) {
   options.search.margin_tolerance = co.margin_tolerance;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("design: " + why);
-  const MarginSolver solver = MakeMarginSolver(setup.solver_name, setup.barrier);
+  const MarginSolver solver = MakeMarginSolver(setup.solver, setup.barrier);
 
   DesignRun run;
   run.options = options;

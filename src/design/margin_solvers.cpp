@@ -12,6 +12,7 @@
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/lmi/sdpa_io.hpp"
+#include "fzlmi/core/word_list.hpp"
 
 namespace fzlmi::design {
 
@@ -89,13 +90,18 @@ std::vector<std::string> AvailableMarginSolvers() {
   return v;
 }
 
-MarginSolver MakeMarginSolver(const std::string& name, const lmi::BarrierSolverOptions& barrier) {
-  if (name == "barrier") return BarrierMarginSolver(barrier);
-  if (name == "csdp") {
-    if (!CsdpAvailable()) throw InputError("solver 'csdp': /usr/bin/csdp is not installed (apt-get install coinor-csdp)");
-    return CsdpMarginSolver();
-  }
-  throw InputError("solver '" + name + "': unknown (available: barrier, csdp)");
+const char* ToString(MarginSolverKind k) { return k == MarginSolverKind::kCsdp ? "csdp" : "barrier"; }
+
+MarginSolverKind ParseMarginSolverKind(const std::string& text, const std::string& what) {
+  if (text == "barrier") return MarginSolverKind::kBarrier;
+  if (text == "csdp") return MarginSolverKind::kCsdp;
+  throw InputError(what + ": " + fzlmi::internal::ExpectedWords({"barrier", "csdp"}, text));
+}
+
+MarginSolver MakeMarginSolver(MarginSolverKind kind, const lmi::BarrierSolverOptions& barrier) {
+  if (kind == MarginSolverKind::kBarrier) return BarrierMarginSolver(barrier);
+  if (!CsdpAvailable()) throw InputError("solver 'csdp': /usr/bin/csdp is not installed (apt-get install coinor-csdp)");
+  return CsdpMarginSolver();
 }
 
 }  // namespace fzlmi::design

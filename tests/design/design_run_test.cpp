@@ -66,7 +66,7 @@ TEST(DesignRun, TheChosenGainsCertificateIsCertifysOwn) {
   EXPECT_EQ(run.chosen.pd, RoundedGains(run.search.best.gains).pd);
   EXPECT_EQ(run.chosen.observer, s.setup.gains.observer);  // sf does not search L
   // Certify on the chosen gains, independently of design: the same verdict and margins.
-  const MarginSolver solver = MakeMarginSolver(s.setup.solver_name, s.setup.barrier);
+  const MarginSolver solver = MakeMarginSolver(s.setup.solver, s.setup.barrier);
   const Certificate again =
       Certify(s.setup.set, run.chosen, s.setup.bounds, s.setup.options, solver, s.setup.rechecks, s.setup.violations);
   EXPECT_EQ(run.certificate.status, again.status);

@@ -38,7 +38,7 @@ lmi::SdpProblem Margin() {
 }
 
 TEST(MarginSolvers, BarrierSolvesTheMarginProblem) {
-  const MarginSolver s = MakeMarginSolver("barrier");
+  const MarginSolver s = MakeMarginSolver(MarginSolverKind::kBarrier);
   const MarginSolution r = s(Margin());
   ASSERT_EQ(r.status, MarginSolution::Status::kSolved) << r.message;
   EXPECT_NEAR(r.t, 1.0, 1e-6);
@@ -50,7 +50,7 @@ TEST(MarginSolvers, BarrierSolvesTheMarginProblem) {
 TEST(MarginSolvers, AFailureIsAStatusWithTheSolversReport) {
   lmi::BarrierSolverOptions o;
   o.max_iterations = 1;  // cannot converge
-  const MarginSolution r = MakeMarginSolver("barrier", o)(Margin());
+  const MarginSolution r = MakeMarginSolver(MarginSolverKind::kBarrier, o)(Margin());
   EXPECT_EQ(r.status, MarginSolution::Status::kFailed);
   EXPECT_FALSE(r.message.empty());
 }
@@ -60,15 +60,18 @@ TEST(MarginSolvers, CsdpAgreesWhenInstalled) {
   const bool listed = std::find(names.begin(), names.end(), "csdp") != names.end();
   EXPECT_EQ(listed, CsdpAvailable());
   if (!CsdpAvailable()) GTEST_SKIP() << "csdp is not installed";
-  const MarginSolution r = MakeMarginSolver("csdp")(Margin());
+  const MarginSolution r = MakeMarginSolver(MarginSolverKind::kCsdp)(Margin());
   ASSERT_EQ(r.status, MarginSolution::Status::kSolved) << r.message;
   EXPECT_NEAR(r.t, 1.0, 1e-6);
 }
 
-TEST(MarginSolvers, AnUnknownNameIsAnInputErrorListingTheOthers) {
-  const std::string e = testing::InputErrorOf([] { MakeMarginSolver("mosek"); });
-  EXPECT_NE(e.find("mosek"), std::string::npos) << e;
-  EXPECT_NE(e.find("barrier"), std::string::npos) << e;
+TEST(MarginSolvers, KindsRoundTripAndAnUnknownNameIsAnInputErrorListingThem) {
+  for (const MarginSolverKind k : {MarginSolverKind::kBarrier, MarginSolverKind::kCsdp})
+    EXPECT_EQ(ParseMarginSolverKind(ToString(k), "--solver"), k) << ToString(k);
+  EXPECT_STREQ(ToString(MarginSolverKind::kBarrier), "barrier");
+  EXPECT_STREQ(ToString(MarginSolverKind::kCsdp), "csdp");
+  EXPECT_EQ(testing::InputErrorOf([] { ParseMarginSolverKind("mosek", "--solver"); }),
+            "--solver: expected barrier or csdp, got 'mosek'");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "fzlmi/design/certification.hpp"
 #include "fzlmi/design/margins.hpp"
 #include "fzlmi/io/config.hpp"
+#include "fzlmi/design/margin_solvers.hpp"
 #include "fzlmi/lmi/barrier_solver.hpp"
 #include "fzlmi/robot/manipulator.hpp"
 #include "fzlmi/core/export.hpp"
@@ -35,7 +36,7 @@ struct CertifySetup {
   CertifyOptions options;
   BoundInputs bounds;
   Gains gains;                          ///< controller.K, controller.L
-  std::string solver_name;              ///< barrier | csdp
+  MarginSolverKind solver = MarginSolverKind::kBarrier;  ///< certify.solver, --solver
   /// The LMI core's options for the barrier solver (certify.max_iterations).
   lmi::BarrierSolverOptions barrier;
   UncertaintyMode mode = UncertaintyMode::kGrid;  ///< of `set`

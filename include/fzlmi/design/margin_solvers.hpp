@@ -31,9 +31,16 @@ MarginSolver BarrierMarginSolver(const lmi::BarrierSolverOptions& options);
 /// Names of the solvers this build offers ("csdp", ...), for messages.
 std::vector<std::string> AvailableMarginSolvers();
 
-/// The solver named `name` ("barrier", "csdp"); InputError for an unknown or unavailable one.
+/// Which solver answers the margin problems: the LMI core's barrier solver or CSDP.
+enum class MarginSolverKind { kBarrier, kCsdp };
+/// "barrier" | "csdp" (certify.solver's and --solver's words).
+const char* ToString(MarginSolverKind k);
+/// The inverse of ToString; InputError naming `what` (the key or flag) otherwise.
+MarginSolverKind ParseMarginSolverKind(const std::string& text, const std::string& what);
+
+/// The solver of kind `kind`; InputError when it is not available (csdp not installed).
 /// `barrier` configures the LMI core's solver (CSDP keeps its own defaults).
-MarginSolver MakeMarginSolver(const std::string& name, const lmi::BarrierSolverOptions& barrier = {});
+MarginSolver MakeMarginSolver(MarginSolverKind kind, const lmi::BarrierSolverOptions& barrier = {});
 
 }  // namespace fzlmi::design
 
