@@ -8,18 +8,12 @@
 #include "fzlmi/design/design_search.hpp"
 #include "fzlmi/design/margin_solvers.hpp"
 #include "fzlmi/design/spec_family.hpp"
+#include "support/gain_box.hpp"
 
 namespace fzlmi::design {
 namespace {
 
-GainBox WideBox(int n) {
-  GainBox b;
-  b.pd_min = Eigen::MatrixXd::Constant(n, 2, 0.5);
-  b.pd_max = Eigen::MatrixXd::Constant(n, 2, 500.0);
-  b.observer_min = Eigen::MatrixXd::Constant(n, 2, 1.0);
-  b.observer_max = Eigen::MatrixXd::Constant(n, 2, 1e5);
-  return b;
-}
+GainBox WideBox(int n) { return testing_support::Box(n, 500.0); }
 
 // A strictly feasible interior point: the maximum-margin certificate at a small factor,
 // pulled inside, t well below its margin.

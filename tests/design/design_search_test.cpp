@@ -6,18 +6,12 @@
 
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/margin_solvers.hpp"
+#include "support/gain_box.hpp"
 
 namespace fzlmi::design {
 namespace {
 
-GainBox Box(int n) {
-  GainBox b;
-  b.pd_min = Eigen::MatrixXd::Constant(n, 2, 0.5);
-  b.pd_max = Eigen::MatrixXd::Constant(n, 2, 200.0);
-  b.observer_min = Eigen::MatrixXd::Constant(n, 2, 1.0);
-  b.observer_max = Eigen::MatrixXd::Constant(n, 2, 1e5);
-  return b;
-}
+using testing_support::Box;
 
 GainSearchOptions Options(Condition c, int budget) {
   GainSearchOptions o;

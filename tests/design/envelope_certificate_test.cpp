@@ -10,9 +10,12 @@
 #include "design/envelope_internal.hpp"
 #include "fzlmi/core/error.hpp"
 #include "fzlmi/design/envelope_certificate.hpp"
+#include "support/small_envelope.hpp"
 
 namespace fzlmi::design {
 namespace {
+
+using testing_support::SmallEnvelope;
 
 using internal::EnvelopeVertex;
 using internal::ErrorDynamics;
@@ -194,33 +197,8 @@ TEST(EnvelopeRigour, MaxOverBoxVerticesIsTheMaximum) {
   EXPECT_NEAR(m, c.dot(P * c), 1e-12 * m);
 }
 
-OperatingEnvelope SmallEnvelope() {
-  OperatingEnvelope e;
-  e.n = 2;
-  e.q_min = Eigen::Vector2d(-0.5, -0.5);
-  e.q_max = Eigen::Vector2d(0.5, 0.5);
-  e.qd_max = Eigen::Vector2d(4, 4);
-  e.reference = ReferenceClass::kSetPoint;
-  e.r_min = Eigen::Vector2d(-0.3, -0.3);
-  e.r_max = Eigen::Vector2d(0.3, 0.3);
-  e.rd_max = e.rdd_max = Eigen::Vector2d::Zero();
-  e.e0_min = Eigen::Vector4d(-0.02, 0, -0.02, 0);
-  e.e0_max = Eigen::Vector4d(0.02, 0, 0.02, 0);
-  e.xbar0_min = e.xbar0_max = Eigen::Vector4d::Zero();
-  e.parameters = robot::TwoLinkParameterBox::Point(robot::TwoLinkArmOptions());
-  e.parameters.uncertainty = robot::UncertaintySelection::kBoth;  // section 5's tau_c and tau_d act
-  return e;
-}
-
-ControllerBounds HighGain() {
-  ControllerBounds c;
-  c.gains.pd = (Eigen::MatrixXd(2, 2) << 1e4, 400, 1e4, 400).finished();
-  c.gains.observer = (Eigen::MatrixXd(2, 2) << 2000, 1e6, 2000, 1e6).finished();
-  c.f_M = 2.0;
-  c.g_m = Eigen::Vector2d(0.855, 1.71);
-  c.g_M = Eigen::Vector2d(0.945, 1.89);
-  return c;
-}
+// The high-gain controller of the shared small envelope's setup.
+ControllerBounds HighGain() { return testing_support::SmallSetup().controller; }
 
 EnvelopeCertifyOptions Fast() {
   EnvelopeCertifyOptions o;

@@ -13,20 +13,14 @@
 
 #include "fzlmi/core/error.hpp"
 #include "support/errors.hpp"
+#include "support/gain_box.hpp"
 
 namespace fzlmi::design {
 namespace {
 
 using testing::InputErrorOf;
 
-GainBox Box(int n) {
-  GainBox b;
-  b.pd_min = Eigen::MatrixXd::Constant(n, 2, 0.5);
-  b.pd_max = Eigen::MatrixXd::Constant(n, 2, 200.0);
-  b.observer_min = Eigen::MatrixXd::Constant(n, 2, 1.0);
-  b.observer_max = Eigen::MatrixXd::Constant(n, 2, 1e5);
-  return b;
-}
+using testing_support::Box;
 
 GainSearchOptions Options(Condition c, DesignObjective obj, int budget) {
   GainSearchOptions o;
