@@ -194,8 +194,9 @@ PrimalVerification VerifyPrimal(const SdpProblem& p, const Eigen::VectorXd& x, c
 namespace {
 
 /// Y >= 0 block by block and rigorous enclosures of F_0 . Y and max_i |F_i . Y - (subtract_c ? c_i : 0)|.
+/// `*y_finite` says whether Y was finite (when not, nothing else is computed).
 DualVerification DualCore(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& y, const VerificationOptions& opt,
-                          bool subtract_c) {
+                          bool subtract_c, bool* y_finite) {
   CheckProblem(p);
   std::string why;
   if (!opt.IsValid(&why)) throw InputError("verification options: " + why);
@@ -258,6 +259,7 @@ DualVerification DualCore(const SdpProblem& p, const std::vector<Eigen::MatrixXd
       }
     }
   }
+  *y_finite = finite;
   if (!finite) {
     out.message = "Y is not finite";
     return out;
@@ -290,8 +292,9 @@ DualVerification DualCore(const SdpProblem& p, const std::vector<Eigen::MatrixXd
 
 DualVerification VerifyInfeasibility(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& y,
                                      const VerificationOptions& opt) {
-  DualVerification out = DualCore(p, y, opt, false);
-  if (out.message == "Y is not finite") return out;
+  bool y_finite = false;
+  DualVerification out = DualCore(p, y, opt, false, &y_finite);
+  if (!y_finite) return out;
   if (out.f0_dot_y_lower > 0.0) {
     out.radius = out.residual_upper == 0.0 ? kInf : std::nextafter(out.f0_dot_y_lower / out.residual_upper, 0.0);
   }
@@ -309,8 +312,9 @@ DualVerification VerifyInfeasibility(const SdpProblem& p, const std::vector<Eige
 
 DualVerification VerifyDual(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& y,
                             const VerificationOptions& opt) {
-  DualVerification out = DualCore(p, y, opt, true);
-  if (out.message == "Y is not finite") return out;
+  bool y_finite = false;
+  DualVerification out = DualCore(p, y, opt, true, &y_finite);
+  if (!y_finite) return out;
   out.certified = out.y_psd;
   if (!out.y_psd) out.message = "Y >= 0 not proven";
   return out;
