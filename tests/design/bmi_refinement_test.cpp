@@ -8,18 +8,12 @@
 #include "fzlmi/design/design_search.hpp"
 #include "fzlmi/design/margin_solvers.hpp"
 #include "fzlmi/design/spec_family.hpp"
+#include "support/gain_box.hpp"
 
 namespace fzlmi::design {
 namespace {
 
-GainBox WideBox(int n) {
-  GainBox b;
-  b.pd_min = Eigen::MatrixXd::Constant(n, 2, 0.5);
-  b.pd_max = Eigen::MatrixXd::Constant(n, 2, 500.0);
-  b.observer_min = Eigen::MatrixXd::Constant(n, 2, 1.0);
-  b.observer_max = Eigen::MatrixXd::Constant(n, 2, 1e5);
-  return b;
-}
+GainBox WideBox(int n) { return testing_support::Box(n, 500.0); }
 
 // A strictly feasible interior point: the maximum-margin certificate at a small factor,
 // pulled inside, t well below its margin.
@@ -112,16 +106,16 @@ TEST(BmiRefinement, NeverReportsAWorseCertifiedValue) {
   start.pd << 4.0, 2.0, 4.0, 2.0;
   const MarginSolver solver = BarrierMarginSolver(lmi::BarrierSolverOptions());
   const GainSearchResult r = DesignGains(start, set, BoundInputs(), solver, o);
-  ASSERT_EQ(r.phases.back().name, "refine");
+  ASSERT_EQ(r.phases.back().name, SearchPhase::kRefine);
   const PhaseSummary& refine = r.phases.back();
   // The best reported is never below the best before the refinement, and it is the LMI
   // core's value for the gains reported.
   double before = -1e300;
   for (const auto& e : r.history)
-    if (e.phase != "refine") before = std::max(before, e.score);
+    if (e.phase != SearchPhase::kRefine) before = std::max(before, e.score);
   EXPECT_GE(r.best.score, before);
   const GainEvaluator ev(set, BoundInputs(), solver, o.search);
-  EXPECT_NEAR(ev.Evaluate(r.best.gains, "check").score, r.best.score, 1e-9);
+  EXPECT_NEAR(ev.Evaluate(r.best.gains, SearchPhase::kLocal).score, r.best.score, 1e-9);
   EXPECT_FALSE(refine.termination.empty());
 }
 
