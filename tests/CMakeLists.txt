@@ -19,9 +19,10 @@ set(FZLMI_TEST_DEFINITIONS
     FZLMI_CLI="$<TARGET_FILE:fzlmi_cli>"
     FZLMI_SHARED_LIBRARY="$<TARGET_FILE:fzlmi>")
 # GCC only (the Release suite of scripts/test); the clang sanitizer build compiles each test
-# whole. With the precompiled header GCC 12 reports its known false -Warray-bounds and
-# -Wstringop-overflow on std::string's inlined memcpy (in libstdc++'s char_traits.h), which it suppresses
-# without one, so those two are off for the tests.
+# whole. With the precompiled header GCC 12 reports its known false positives on std::string's
+# inlined memcpy (-Warray-bounds, -Wstringop-overflow, -Wstringop-overread, -Wrestrict, all at
+# libstdc++'s char_traits.h:431), which it suppresses without one, so those four are off for
+# the tests.
 set(FZLMI_TEST_PCH OFF)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set(FZLMI_TEST_PCH ON)
@@ -29,7 +30,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_include_directories(fzlmi_test_pch PRIVATE ${FZLMI_TEST_INCLUDES})
   target_link_libraries(fzlmi_test_pch PRIVATE ${FZLMI_TEST_LIBS})
   target_compile_definitions(fzlmi_test_pch PRIVATE ${FZLMI_TEST_DEFINITIONS})
-  target_compile_options(fzlmi_test_pch PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+  target_compile_options(fzlmi_test_pch PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread -Wno-restrict)
   target_precompile_headers(fzlmi_test_pch PRIVATE
     <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <nlohmann/json.hpp>
     <algorithm> <cmath> <filesystem> <fstream> <limits> <random> <regex> <set> <sstream> <string> <vector>)
@@ -46,7 +47,7 @@ foreach(src ${FZLMI_TEST_SOURCES})
   target_link_libraries(${target} PRIVATE ${FZLMI_TEST_LIBS})
   target_compile_definitions(${target} PRIVATE ${FZLMI_TEST_DEFINITIONS})
   if(FZLMI_TEST_PCH)
-    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread -Wno-restrict)
     target_precompile_headers(${target} REUSE_FROM fzlmi_test_pch)
   endif()
   add_dependencies(${target} fzlmi_cli)

@@ -294,7 +294,9 @@ TEST(SearchGains, BudgetSplitPhasesHistoryAndBest) {
                              : int(k) <= r.phases[1].evaluations ? SearchPhase::kGlobal
                                                                  : SearchPhase::kLocal;
     EXPECT_EQ(e.phase, want) << k;
-    if (k > 0) EXPECT_TRUE(o.box.Contains(e.gains, false)) << k;
+    if (k > 0) {
+      EXPECT_TRUE(o.box.Contains(e.gains, false)) << k;
+    }
     best = std::max(best, e.score);
   }
   EXPECT_EQ(r.best.score, best);
